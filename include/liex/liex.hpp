@@ -40,3 +40,4 @@
 #include "liex/estimation/estimator.hpp"
 #include "liex/eval/joint_error.hpp"
 #include "liex/tracking.hpp"
+#include "liex/action.hpp"

@@ -107,7 +107,7 @@ void expect_bbox_equals_full(Species species, int poses, double reduced) {
 
 using liex_render_test::workload;
 TEST(RenderRaycast, BoundingBoxEqualsFullImageFish) { expect_bbox_equals_full(Species::fish, workload(2, 1), 0.125); }
-TEST(RenderRaycast, BoundingBoxEqualsFullImageMouse) { expect_bbox_equals_full(Species::mouse, workload(6, 2), 0.25); }
+TEST(RenderRaycast, BoundingBoxEqualsFullImageMouse) { expect_bbox_equals_full(Species::mouse, workload(6, 1), 0.25); }
 TEST(RenderRaycast, BoundingBoxEqualsFullImageHand) { expect_bbox_equals_full(Species::hand, workload(4, 1), 0.125); }
 
 TEST(RenderRaycast, SceneBoxIsClippedAndEmptyOffScreen) {

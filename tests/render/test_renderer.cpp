@@ -145,8 +145,15 @@ TEST(RenderRenderer, RepeatedFramesReuseTheBuffers) {
 }
 
 // Real BII trajectories, fitted to the skeleton and rendered as the real cameras saw them.
+// The body is centred on the spine: the pixels `reach` px around each of the joints [first, last]
+// are all covered (the trunk is wider than that) and the surface lies at most `relief` mm above them.
+struct Centring {
+  int first, last, reach;
+  double relief;
+};
+
 template <class Model>
-void render_real(Species species, const char* file, const Model& model, double to_mm) {
+void render_real(Species species, const char* file, const Model& model, double to_mm, Centring centring) {
   LIEX_REQUIRE_DATA(file);
   const liex::PoseSequence seq = liex::read_pose_sequence(liex_test::data_dir() / file);
   ASSERT_TRUE(looks_like_bii(seq));
@@ -171,16 +178,37 @@ void render_real(Species species, const char* file, const Model& model, double t
       covered += liex_render_test::covered_near(mask, setup.camera, s.position(int(j)), 1);
       // In front of the background: above the floor / tank bottom.
       EXPECT_LT(s.position(int(j)).z(), setup.background.depth_at(setup.camera, uv.x(), uv.y()));
+      if (int(j) < centring.first || int(j) > centring.last) continue;
+      const Eigen::Vector3d p = s.position(int(j));
+      const Eigen::Vector2d c = setup.camera.project(p);
+      const double reach = centring.reach;
+      for (const Eigen::Vector2d& o : {Eigen::Vector2d(reach, 0), Eigen::Vector2d(-reach, 0), Eigen::Vector2d(0, reach),
+                                       Eigen::Vector2d(0, -reach)}) {
+        const Eigen::Vector2d q = c + o;
+        const std::size_t i = std::size_t(std::lround(q.y())) * std::size_t(setup.camera.width) + std::size_t(std::lround(q.x()));
+        EXPECT_TRUE(mask[i]) << file << " frame " << f << " joint " << j << " offset " << o.transpose();
+      }
+      const float above = float(p.z()) - img(int(std::lround(c.x())), int(std::lround(c.y())));
+      EXPECT_GT(above, 0.0f);
+      // The relief bound holds where the spine is level (a pitched body is deeper along the ray).
+      const std::size_t k = j + 1 < s.frames.size() ? j : j - 1;
+      const Eigen::Vector3d bone = s.position(int(k) + 1) - s.position(int(k));
+      if (std::abs(bone.z()) < 0.25 * bone.norm()) {
+        EXPECT_LT(above, centring.relief) << file << " frame " << f << " joint " << j;
+      }
     }
   }
   EXPECT_EQ(covered, joints);
 }
 
 TEST(RenderRenderer, RealFishTracksRenderInView) {
-  render_real(Species::fish, "bii/fish/S3.txt", liex::FishSkeleton(), liex::fish_units_to_mm);
+  // Trunk half width ≥ 1.3 mm ≈ 8 px at 440 mm for joints 1–11; relief ≤ 2.75 mm.
+  render_real(Species::fish, "bii/fish/S3.txt", liex::FishSkeleton(), liex::fish_units_to_mm, {1, 11, 4, 3.5});
 }
 TEST(RenderRenderer, RealMouseTracksRenderInView) {
-  render_real(Species::mouse, "bii/mouse/S1.txt", liex::MouseSkeleton(), 1.0);
+  // Half width ≥ 9 mm ≈ 5 px at 850 mm for joints 0–3; the spine lies ≈ 4.3 mm (× size ≤ 1.16) under
+  // the back, a little more along the slanted rays (≤ 16° off axis) over a bone pitched ≤ 14°.
+  render_real(Species::mouse, "bii/mouse/S1.txt", liex::MouseSkeleton(), 1.0, {0, 3, 3, 9.0});
 }
 
 }  // namespace

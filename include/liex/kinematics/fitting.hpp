@@ -80,6 +80,8 @@ struct FitResult {
   Scalar rms_residual = Scalar(0), mean_residual = Scalar(0), max_residual = Scalar(0);
   int iterations = 0;                     ///< LM iterations (all starts together)
   int num_measured = 0;
+  /// A stopping test held (tiny cost decrease or step, residual at working precision, or no
+  /// decrease possible); false when max_iterations ran out first.
   bool converged = false;
   bool used_warm_start = false;           ///< the kept solution started from the previous frame
 
@@ -193,6 +195,7 @@ class PoseFitter {
     }
     start_ = start;
     run(measured, start_, start_scale, measured_count, result_);
+    result_.used_warm_start = false;
     return result_;
   }
 

@@ -11,8 +11,11 @@
 //   w (mm)     0.50  1.30  1.90  1.95  1.70  1.30  0.85  0.50  0.30
 //   h (mm)     0.50  1.25  1.75  2.30  2.75  2.40  1.50  1.00  0.70
 //
-// The dorsal axis of bone j is joint j's frame z axis (toward the camera in the home top view),
-// made orthogonal to the bone. Every joint is the centre of a capsule end, hence inside the body.
+// The dorsal axis of each bone is `up` (default: toward a top camera, −z) made orthogonal to the
+// bone — a fish swims back up — or, with dorsal_from_frames, joint j's frame z axis (toward the
+// camera in the home pose). The roll of fitted poses is not meaningful (a yaw chain's roll about
+// the spine is nearly a gauge freedom for the fitter), hence the default. Every joint is the centre
+// of a capsule end, hence inside the body.
 #pragma once
 
 #include <array>
@@ -27,6 +30,8 @@ namespace liex::render {
 struct FishBodyParams {
   float nominal_length = 30.0f;  ///< head-to-tail length (mm) the profile is given for
   float radius_exponent = 1.0f;  ///< radii scale with (length/nominal)^exponent (isometric fish)
+  Eigen::Vector3f up{0.0f, 0.0f, -1.0f};  ///< the dorsal direction (camera coordinates)
+  bool dorsal_from_frames = false;        ///< use the joint frames' z axes instead of `up`
   std::vector<ProfileKnot> profile{{0.00f, 0.50f, 0.50f}, {0.05f, 1.30f, 1.25f}, {0.12f, 1.90f, 1.75f},
                                    {0.22f, 1.95f, 2.30f}, {0.38f, 1.70f, 2.75f}, {0.55f, 1.30f, 2.40f},
                                    {0.70f, 0.85f, 1.50f}, {0.85f, 0.50f, 1.00f}, {1.00f, 0.30f, 0.70f}};
@@ -60,7 +65,8 @@ class FishBody {
     const std::span<const ProfileKnot> prof(p_.profile);
     for (int j = 0; j + 1 < kJoints; ++j) {
       const V3 along = (p[j + 1] - p[j]).normalized();
-      const V3 dorsal = body_detail::orthogonal_to(body_detail::axis(frames[j], 2), along);
+      const V3 hint = p_.dorsal_from_frames ? body_detail::axis(frames[j], 2) : p_.up;
+      const V3 dorsal = body_detail::orthogonal_to(hint, along);
       const float w0 = k * body_detail::profile(prof, s[j], false), w1 = k * body_detail::profile(prof, s[j + 1], false);
       const float h0 = k * body_detail::profile(prof, s[j], true), h1 = k * body_detail::profile(prof, s[j + 1], true);
       const float aspect = 0.5f * (h0 / w0 + h1 / w1);

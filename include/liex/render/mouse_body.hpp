@@ -7,7 +7,9 @@
 //
 // Body: elliptic tapered capsules along the four bones with the per-joint semi-axes below (lateral w,
 // dorsal-ventral h; mm at the skeleton's nominal 54.3 mm spine), an ellipsoidal head between joints 3 and 4 and
-// two ears. The top camera sees the back. The real annotations are depth readings of the back
+// two ears. The top camera sees the back: the dorsal axis is `up` (default −z, toward a top camera)
+// made orthogonal to each bone, or the joint frames' z axes with dorsal_from_frames (fitted poses
+// have an arbitrary roll about the spine, so the default does not rely on it). The real annotations are depth readings of the back
 // surface, so the spine sits `spine_depth` below the back: each cross-section's centre is shifted
 // ventrally by max(0, h − spine_depth), which keeps every joint inside the body.
 //
@@ -43,6 +45,8 @@ struct MouseBodyParams {
   std::array<float, 5> half_width{9.0f, 12.5f, 13.0f, 10.5f, 2.5f};
   std::array<float, 5> half_height{8.0f, 10.0f, 10.5f, 9.0f, 2.5f};
   float spine_depth = 4.0f;      ///< mm below the back surface at which the spine joints lie
+  Eigen::Vector3f up{0.0f, 0.0f, -1.0f};  ///< the dorsal direction (camera coordinates): the back faces up
+  bool dorsal_from_frames = false;        ///< use the joint frames' z axes instead of `up`
   float head_position = 0.35f;   ///< head ellipsoid centre, fraction of the 3 → 4 bone
   Eigen::Vector3f head_semi_axes{8.0f, 9.0f, 7.5f};  ///< lateral, along, dorsal
   bool ears = true;
@@ -73,13 +77,14 @@ class MouseBody {
     if (!(total > 0.0f)) return;
     const float k = std::pow(total / p_.nominal_length, p_.radius_exponent);
 
-    // Per-joint dorsal axis: the frame's z, orthogonal to the bone leaving the joint (the last joint
-    // uses the bone arriving at it).
+    // Per-joint dorsal axis: `up` (or the frame's z), orthogonal to the bone leaving the joint (the
+    // last joint uses the bone arriving at it).
     std::array<V3, kJoints> along, dorsal, centre;
     for (int j = 0; j < kJoints; ++j) {
       const int a = j + 1 < kJoints ? j : j - 1;
       along[j] = (p[a + 1] - p[a]).normalized();
-      dorsal[j] = body_detail::orthogonal_to(body_detail::axis(frames[j], 2), along[j]);
+      const V3 hint = p_.dorsal_from_frames ? body_detail::axis(frames[j], 2) : p_.up;
+      dorsal[j] = body_detail::orthogonal_to(hint, along[j]);
       const float shift = std::max(0.0f, k * (p_.half_height[j] - p_.spine_depth));
       centre[j] = p[j] - shift * dorsal[j];
     }
