@@ -6,6 +6,7 @@
 #include <liex/io/svg_plot.hpp>
 
 #include "common/cli.hpp"
+#include "common/report_json.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"liex-eval: 3D joint error of a pose prediction file against ground truth.\n"
@@ -53,19 +54,7 @@ int main(int argc, char** argv) {
       std::printf("  %6.0f   %26.3f   %27.3f\n", r.distances_mm[i], r.frac_max_within[i], r.frac_mean_within[i]);
 
     if (!json_path.empty()) {
-      nlohmann::ordered_json doc;
-      doc["frames"] = r.frames;
-      doc["mean_joint_error_mm"] = r.mean_joint_error_mm;
-      doc["per_joint_mm"] = r.per_joint_mm;
-      nlohmann::ordered_json fmax, fmean;
-      for (std::size_t i = 0; i < r.distances_mm.size(); ++i) {
-        const std::string key = liex::svg_detail::fmt(r.distances_mm[i]);
-        fmax[key] = r.frac_max_within[i];
-        fmean[key] = r.frac_mean_within[i];
-      }
-      doc["frac_max_within_mm"] = fmax;
-      doc["frac_mean_within_mm"] = fmean;
-      liex_cli::write_json(json_path, doc);
+      liex_cli::write_json(json_path, liex_cli::error_report_json(r));
     }
     if (!plot_path.empty()) {
       liex::LinePlot plot;

@@ -2,7 +2,10 @@
 # Quick start, command 1: build liex (Release) and run the end-to-end demo on built-in data:
 #   - renders random fish, mouse and hand poses to 16-bit depth PNGs with colourised previews;
 #   - fits the real mouse and fish spine trajectories to the skeletons (when ../shared/data is present);
-#   - evaluates the published Lie-X NYU hand predictions with the community protocol (same condition).
+#   - evaluates the published Lie-X NYU hand predictions with the community protocol (same condition);
+#   - runs the mouse pose-estimation pipeline's quick preset end to end: renders the real trajectories
+#     (S1, S2 train, S3 test; the pose sampler when the data is absent), trains Lie-X, and prints the
+#     paper's table (Lie-X and its two ablations: mean joint error and frames/s).
 # Output goes to ./demo-output (or $LIEX_DEMO_OUT).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,7 +14,7 @@ build=${LIEX_BUILD_DIR:-build}
 out=${LIEX_DEMO_OUT:-demo-output}
 data=${LIEX_DATA_DIR:-../shared/data}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DLIEX_BUILD_TESTS=OFF -DLIEX_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build "$build" -j "$(nproc)" --target liex-render liex-fit liex-eval
+cmake --build "$build" -j "$(nproc)" --target liex-render liex-fit liex-eval liex-mouse
 bin="$build/examples"
 mkdir -p "$out"
 
@@ -37,4 +40,7 @@ if [[ -f "$data/bii/mouse/S3.txt" ]]; then
 else
   echo "(real data not found at $data: skipping the fitting and NYU evaluation parts)"
 fi
+echo "== liex demo: mouse pose estimation (quick preset: training included, about a minute) =="
+"$bin/liex-mouse" --preset quick --quiet --out "$out/mouse" --json "$out/mouse.json"
+echo "  plots, overlays and per-frame errors in $out/mouse/ (--preset standard gives the reference result)"
 echo "liex demo: done; everything is in $out/"

@@ -21,6 +21,6 @@ if ((sanitize)); then
         -DLIEX_BUILD_BENCHMARKS=OFF >/dev/null
   cmake --build build-asan -j "$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 2400 -E '^consumer\.'
+    ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 2400 -E '^consumer\.|^cli\.species\.'
 fi
 echo "liex: all tests passed" >&2

@@ -9,6 +9,14 @@
 // object's position, in-plane orientation and size. Reads outside the image or off the object give a
 // large background constant. The object-only depth image comes from preprocessing (non-object
 // pixels invalid).
+//
+// Beyond the paper, a second kind of test compares the image with the pose's own depth:
+//     φ_surface = d_I(Proj(p)) − p_z,   p = x + s·R·u,
+// the depth of the observed surface behind the offset point relative to the point itself. The
+// paper's difference of two reads does not change when the pose moves along the line of sight, so
+// neither a regressor nor the learned metric can see a candidate's depth error with it; this kind
+// can. OffsetSampling::surface_fraction sets the share of such tests among the candidates drawn
+// (0, the default, gives the paper's features only).
 #pragma once
 
 #include <cmath>
@@ -29,20 +37,30 @@ namespace liex {
 /// Depth returned for reads outside the image or the object (mm).
 inline constexpr float kBackgroundDepth = 10000.0f;
 
+enum class PoseFeatureKind : std::int32_t {
+  difference = 0,  ///< d_I(Proj(x + sRu)) − d_I(Proj(x + sRv)) (the paper's)
+  surface = 1,     ///< d_I(Proj(x + sRu)) − (x + sRu)_z (v unused)
+};
+
 struct PoseIndexedFeature {
   std::int32_t anchor = 0;  ///< which of the sample's anchors (0 for the per-joint regressors)
+  PoseFeatureKind kind = PoseFeatureKind::difference;
   float u[3] = {0, 0, 0};
   float v[3] = {0, 0, 0};
 };
 
 inline void write_feature(ByteWriter& w, const PoseIndexedFeature& f) {
   w.put<std::int32_t>(f.anchor);
+  w.put<std::int32_t>(static_cast<std::int32_t>(f.kind));
   for (float x : f.u) w.put<float>(x);
   for (float x : f.v) w.put<float>(x);
 }
 inline PoseIndexedFeature read_feature(ByteReader& r, std::type_identity<PoseIndexedFeature>) {
   PoseIndexedFeature f;
   f.anchor = r.get<std::int32_t>("feature anchor");
+  const auto kind = r.get<std::int32_t>("feature kind");
+  if (kind != 0 && kind != 1) r.fail("unknown pose-feature kind " + std::to_string(kind));
+  f.kind = static_cast<PoseFeatureKind>(kind);
   for (float& x : f.u) x = r.get<float>("feature offset");
   for (float& x : f.v) x = r.get<float>("feature offset");
   return f;
@@ -62,6 +80,7 @@ struct FeatureAnchor {
 struct OffsetSampling {
   float half_x = 50.0f, half_y = 50.0f, half_z = 0.0f;
   float second_at_anchor = 0.5f;
+  float surface_fraction = 0.0f;  ///< probability that a candidate test is PoseFeatureKind::surface
   int anchors = 1;  ///< anchors per sample features may refer to
 };
 
@@ -86,7 +105,9 @@ inline float depth_at(const DepthImage& image, const PinholeCamera<float>& cam, 
 /// φ of one feature for one anchor.
 inline float evaluate_pose_feature(const DepthView& view, const FeatureAnchor& a, const PoseIndexedFeature& f) {
   const Eigen::Vector3f u(f.u[0], f.u[1], f.u[2]), v(f.v[0], f.v[1], f.v[2]);
-  const Eigen::Vector3f pu = a.position + a.scale * (a.rotation * u), pv = a.position + a.scale * (a.rotation * v);
+  const Eigen::Vector3f pu = a.position + a.scale * (a.rotation * u);
+  if (f.kind == PoseFeatureKind::surface) return depth_at(*view.depth, view.camera, pu) - pu.z();
+  const Eigen::Vector3f pv = a.position + a.scale * (a.rotation * v);
   return depth_at(*view.depth, view.camera, pu) - depth_at(*view.depth, view.camera, pv);
 }
 
@@ -96,6 +117,10 @@ inline PoseIndexedFeature sample_pose_feature(const OffsetSampling& s, Rng& rng)
   f.anchor = s.anchors > 1 ? static_cast<std::int32_t>(uniform_index(rng, static_cast<std::uint64_t>(s.anchors))) : 0;
   const float half[3] = {s.half_x, s.half_y, s.half_z};
   for (int k = 0; k < 3; ++k) f.u[k] = uniform<float>(rng, -half[k], half[k]);
+  if (s.surface_fraction > 0.0f && uniform01(rng) < s.surface_fraction) {
+    f.kind = PoseFeatureKind::surface;
+    return f;
+  }
   const bool at_anchor = uniform01(rng) < s.second_at_anchor;
   for (int k = 0; k < 3; ++k) f.v[k] = at_anchor ? 0.0f : uniform<float>(rng, -half[k], half[k]);
   return f;

@@ -1,0 +1,256 @@
+// The species pipelines behind liex-fish, liex-mouse and liex-hand: render training and test data
+// with the species' camera set-up, train Lie-X (and the baselines), evaluate every method on the
+// same test frames, and print and write the paper's table, plots, overlays and the trained model.
+//
+//   liex-mouse --preset quick --out out/mouse --json out/mouse.json
+//   liex-fish  --preset standard --train a.txt,b.txt --test c.txt --threads 2
+#pragma once
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <liex/pipeline/evaluation.hpp>
+#include <liex/pipeline/figures.hpp>
+#include <liex/pipeline/presets.hpp>
+
+#include "common/cli.hpp"
+#include "common/report_json.hpp"
+
+namespace liex_cli {
+
+struct SpeciesSettings {
+  std::string preset = "standard";
+  std::string train, test, out, json, data;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  int candidates = 0;  ///< override K_t (0 = the preset's)
+  std::vector<std::string> overrides;
+  bool quiet = false;
+};
+
+inline void add_species_options(CLI::App& app, SpeciesSettings& s) {
+  app.add_option("--preset", s.preset, "quick (minutes) | standard (reference result) | paper (the paper's parameters)")
+      ->check(CLI::IsMember({"quick", "standard", "paper"}));
+  app.add_option("--train", s.train, "training pose-sequence files, comma-separated (default: the preset's real data)");
+  app.add_option("--test", s.test, "test pose-sequence file (default: the preset's real data)");
+  app.add_option("--out", s.out, "folder for plots, overlays, per-frame errors and the model");
+  app.add_option("--json", s.json, "write the results as JSON here");
+  app.add_option("--data", s.data, "real-data folder (default $LIEX_DATA_DIR or ../shared/data)");
+  app.add_option("--seed", s.seed, "seed of every random stream (rendering noise, initial poses, training)");
+  app.add_option("--threads", s.threads, "threads for rendering and training (0 = all cores); estimation is timed on one");
+  app.add_option("--candidates", s.candidates, "K_t: initial poses per test frame (default: the preset's)");
+  app.add_option("--set", s.overrides, "override a preset parameter, e.g. --set metric.trees=20 (docs/pipelines.md)");
+  app.add_flag("--quiet", s.quiet, "no progress on stderr");
+}
+
+inline std::vector<std::filesystem::path> split_paths(const std::string& text) {
+  std::vector<std::filesystem::path> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    if (end > start) out.emplace_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
+
+/// Training and test poses: the given files, else the preset's real files, else (no data folder)
+/// the species' pose sampler, saying so.
+template <liex::KinematicModel M>
+void plan_poses(const M& model, const liex::pipeline::PipelineConfig& c, const SpeciesSettings& s,
+                liex::pipeline::PoseList& train, liex::pipeline::PoseList& test, std::string& source) {
+  namespace lp = liex::pipeline;
+  const auto setup = liex::render::setups::for_species(c.species);
+  liex::render::SequenceOptions so;
+  so.to_mm = c.data.to_mm;
+  const std::filesystem::path root = s.data.empty() ? data_dir() : std::filesystem::path(s.data);
+  std::vector<std::filesystem::path> train_files = split_paths(s.train), test_files = split_paths(s.test);
+  bool have_defaults = !c.data.train_files.empty();
+  for (const auto& f : c.data.train_files) have_defaults = have_defaults && std::filesystem::exists(root / f);
+  for (const auto& f : c.data.test_files) have_defaults = have_defaults && std::filesystem::exists(root / f);
+  if (train_files.empty() && have_defaults)
+    for (const auto& f : c.data.train_files) train_files.push_back(root / f);
+  if (test_files.empty() && have_defaults)
+    for (const auto& f : c.data.test_files) test_files.push_back(root / f);
+  const int sampled_train = c.data.train_frames > 0 ? c.data.train_frames : 400;
+  const int sampled_test = c.data.test_frames > 0 ? c.data.test_frames : 100;
+  if (!train_files.empty()) {
+    train = lp::poses_from_files(c.species, model, train_files, so, c.data.train_stride, c.data.train_frames);
+    source = "train: files";
+  } else {
+    train = lp::poses_from_sampler(setup, sampled_train, liex::mix_seed(s.seed ^ 0x7A11ull));
+    source = "train: pose sampler";
+    if (!c.data.train_files.empty())
+      std::fprintf(stderr, "note: real data not found under '%s'; using the %s pose sampler instead\n",
+                   root.string().c_str(), std::string(liex::render::species_name(c.species)).c_str());
+  }
+  if (!test_files.empty()) {
+    test = lp::poses_from_files(c.species, model, test_files, so, c.data.test_stride, c.data.test_frames);
+    source += ", test: files";
+  } else {
+    test = lp::poses_from_sampler(setup, sampled_test, liex::mix_seed(s.seed ^ 0x7E57ull));
+    source += ", test: pose sampler";
+  }
+}
+
+/// Writes per-frame errors of every method as CSV.
+inline void write_frame_errors(const std::filesystem::path& path, const std::vector<const liex::pipeline::MethodResult*>& ms,
+                               const std::vector<std::string>& origin) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error(path.string() + ": cannot open for writing");
+  f << "frame,origin";
+  for (const auto* m : ms) f << ',' << m->name << "_mm";
+  f << ",liex_predicted_mm\n";
+  for (std::size_t i = 0; i < origin.size(); ++i) {
+    f << i << ',' << origin[i];
+    for (const auto* m : ms) f << ',' << m->errors.per_frame_mean_mm[i];
+    f << ',' << ms.back()->predicted_error_mm[i] << '\n';
+  }
+}
+
+template <liex::KinematicModel M>
+int run_species_pipeline(const char* program, liex::render::Species species, const M& model, int argc, char** argv) {
+  namespace lp = liex::pipeline;
+  CLI::App app{std::string(program) + ": render, train and evaluate Lie-X pose estimation for the " +
+               std::string(liex::render::species_name(species))};
+  SpeciesSettings s;
+  add_species_options(app, s);
+  CLI11_PARSE(app, argc, argv);
+  return guarded_main(program, [&] {
+    const auto wall0 = std::chrono::steady_clock::now();
+    lp::PipelineConfig c = lp::make_config(species, lp::parse_preset(s.preset));
+    for (const auto& o : s.overrides) lp::apply_override(c, o);
+    if (s.candidates > 0) c.estimator.candidates = s.candidates;
+    c.training.threads = s.threads;
+    c.training.seed = s.seed;
+    c.training.quiet = s.quiet;
+    c.training.cascade.name = std::string(liex::render::species_name(species)) + " cascade";
+    const std::string name(liex::render::species_name(species));
+    const auto setup = liex::render::setups::for_species(species);
+
+    lp::PoseList train_poses, test_poses;
+    std::string source;
+    plan_poses(model, c, s, train_poses, test_poses, source);
+    lp::DatasetOptions dopt;
+    dopt.seed = liex::mix_seed(s.seed ^ 0xD47Aull);
+    dopt.threads = s.threads;
+    dopt.quiet = s.quiet;
+    dopt.name = name + " train";
+    const auto train = lp::render_dataset(model, setup, train_poses, c.view, dopt);
+    dopt.seed = liex::mix_seed(s.seed ^ 0x7E57D47Aull);
+    dopt.name = name + " test";
+    dopt.keep_full_frames = 3;
+    const auto test = lp::render_dataset(model, setup, test_poses, c.view, dopt);
+    if (train.size() == 0 || test.size() == 0) throw std::runtime_error("no usable rendered frames (object never visible)");
+
+    lp::TrainingReport trep;
+    auto estimator = lp::train_lie_x(model, train, c.training, c.estimator, &trep);
+
+    liex::JointErrorOptions eval;
+    const std::uint64_t test_seed = liex::mix_seed(s.seed ^ 0x1E57ull);
+    auto single = c.estimator;
+    single.candidates = 1;
+    auto average = c.estimator;
+    average.selection = liex::CandidateSelection::average;
+    const auto r_single = lp::run_lie_x("liex_single_init", estimator, single, test, test_seed, eval);
+    const auto r_average = lp::run_lie_x("liex_no_metric", estimator, average, test, test_seed, eval);
+    lp::MetricAgreement agreement;
+    const auto r_liex = lp::run_lie_x("liex", estimator, c.estimator, test, test_seed, eval, &agreement);
+    const std::vector<const lp::MethodResult*> methods{&r_single, &r_average, &r_liex};
+    const char* labels[] = {"Lie-X w/o multiple initial poses", "Lie-X w/o learned metric", "Lie-X"};
+
+    std::printf("%s, preset %s: %d training frames, %d test frames (%s; %d + %d frames without an object skipped)\n",
+                name.c_str(), s.preset.c_str(), train.size(), test.size(), source.c_str(), train.skipped, test.skipped);
+    std::printf("training: cascade %.1f s (%d images × K = %d, C = %d), metric %.1f s (%d samples)\n", trep.cascade_seconds,
+                trep.cascade_images, c.training.initial_poses, c.training.cascade.rounds, trep.metric_seconds,
+                trep.metric_samples);
+    std::printf("%-36s %14s %10s %14s\n", "method", "mean error mm", "fps (1 thr)", "nodes/frame");
+    for (std::size_t i = 0; i < methods.size(); ++i)
+      std::printf("%-36s %14.3f %10.1f %14.0f\n", labels[i], methods[i]->errors.mean_joint_error_mm, methods[i]->fps,
+                  methods[i]->nodes_per_frame);
+    std::printf("K_t = %d; learned metric vs true error of %d test candidates: Spearman %.3f (within frames %.3f); "
+                "best candidate in hindsight %.3f mm\n",
+                c.estimator.candidates, agreement.candidates, agreement.spearman, agreement.within_frame_spearman,
+                agreement.oracle_error_mm);
+
+    nlohmann::ordered_json doc;
+    doc["species"] = name;
+    doc["preset"] = s.preset;
+    doc["n_train"] = train.size();
+    doc["n_test"] = test.size();
+    nlohmann::ordered_json jm;
+    for (const auto* m : methods) {
+      nlohmann::ordered_json e = error_report_json(m->errors);
+      nlohmann::ordered_json entry;
+      entry["mean_joint_error_mm"] = m->errors.mean_joint_error_mm;
+      entry["fps"] = m->fps;
+      entry["nodes_per_frame"] = m->nodes_per_frame;
+      entry["per_joint_mm"] = e["per_joint_mm"];
+      entry["frac_mean_within_mm"] = e["frac_mean_within_mm"];
+      entry["frac_max_within_mm"] = e["frac_max_within_mm"];
+      jm[m->name] = entry;
+    }
+    doc["methods"] = jm;
+    doc["metric_spearman"] = agreement.spearman;
+    doc["metric_spearman_candidates"] = agreement.candidates;
+    doc["metric_spearman_within_frame"] = agreement.within_frame_spearman;
+    doc["oracle_candidate_mm"] = agreement.oracle_error_mm;
+    doc["parameters"] = {{"K", c.training.initial_poses},
+                         {"K_t", c.estimator.candidates},
+                         {"C", c.training.cascade.rounds},
+                         {"cascade_trees", c.training.cascade_forest.trees},
+                         {"cascade_depth", c.training.cascade_forest.tree.max_depth},
+                         {"candidate_features", c.training.cascade_forest.tree.candidate_features},
+                         {"metric_trees", c.training.metric_forest.trees},
+                         {"metric_depth", c.training.metric_forest.tree.max_depth},
+                         {"patch_mm", 2 * c.training.cascade.sampling.half_x},
+                         {"seed", s.seed}};
+    doc["training_seconds"] = {{"cascade", trep.cascade_seconds}, {"metric", trep.metric_seconds}};
+
+    if (!s.out.empty()) {
+      const std::filesystem::path out = s.out;
+      std::filesystem::create_directories(out);
+      liex::write_svg(out / "cdf.svg", lp::cdf_plot(name + " (" + s.preset + "): cumulative mean joint error", methods));
+      write_frame_errors(out / "frame_errors.csv", methods, test.origin);
+      // Overlays of the first test frames: truth green, Lie-X yellow.
+      for (std::size_t f = 0; f < test.full_frames.size() && f < static_cast<std::size_t>(test.size()); ++f) {
+        auto truth = liex::make_joint_array<typename M::Vector3>(model, M::Vector3::Zero());
+        auto est = truth;
+        for (int j = 0; j < model.num_joints(); ++j) {
+          truth[static_cast<std::size_t>(j)] = test.examples[f].truth[static_cast<std::size_t>(j)].translation();
+          est[static_cast<std::size_t>(j)] = r_liex.predictions.joint(static_cast<int>(f), j).template cast<typename M::Scalar>();
+        }
+        const auto box = lp::joints_box(model, setup.camera, {truth, est});
+        const int zoom = std::max(1, 320 / std::max(1, std::max(box.width(), box.height())));
+        liex::write_rgb_png(out / ("overlay_" + std::to_string(f) + ".png"),
+                            lp::skeleton_overlay(model, test.full_frames[f], setup.camera, box,
+                                                 {{truth, liex::colours::green}, {est, liex::colours::yellow}}, zoom));
+      }
+      // The K_t candidates of test frame 0 with learned and true scores.
+      liex::EstimatorWorkspace<M> ws;
+      liex::Rng rng = liex::make_stream(test_seed, 0);
+      auto o = c.estimator;
+      o.threads = 1;
+      estimator.set_options(o);
+      estimator.estimate_view(test.examples[0].view, test.starts[0], rng, ws);
+      lp::write_candidate_grid(out / "candidates_frame0", model, test.examples[0].view, test.examples[0].truth,
+                               ws.candidates, ws.scores);
+      doc["outputs"] = {{"cdf", (out / "cdf.svg").string()},
+                        {"frame_errors", (out / "frame_errors.csv").string()},
+                        {"candidates", (out / "candidates_frame0.svg").string()}};
+      std::printf("wrote %s (cdf.svg, frame_errors.csv, overlay_*.png, candidates_frame0.{png,svg,csv})\n", out.string().c_str());
+    }
+    doc["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    if (!s.json.empty()) {
+      write_json(s.json, doc);
+      std::printf("wrote %s\n", s.json.c_str());
+    }
+    return 0;
+  });
+}
+
+}  // namespace liex_cli

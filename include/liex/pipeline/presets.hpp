@@ -1,0 +1,187 @@
+// The species pipelines' presets: what data, how much of it, and the learners' sizes.
+//
+//   quick     minutes on 2 cores (CI and the README demo): sub-sampled frames, small forests.
+//   standard  the reference result (≤ 30 min on 2 cores per species): every other training frame,
+//             moderate forests.
+//   paper     the paper's internal parameters (SPEC §9): trees/depth of R_j^(c) 3/24 (fish), 10/24
+//             (mouse, hand), R_m 20 trees depth 15/15/20, C = 7/3/3, K_t = 40/40/20, patch 25²/100²/100²
+//             mm², m = 8000 candidate features, l_n = 5, 8 metric candidates per image. Long.
+//
+// Per species (set-ups in render/setups.hpp): the mouse trains on the real BII trajectories S1, S2
+// and tests on S3; the fish trains on S2, S3 and tests on S4 (file units × 30/1732 mm); the hand uses
+// the documented random hand-pose sampler (render/pose_sampler.hpp) for both, with disjoint seeds.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "liex/pipeline/train.hpp"
+#include "liex/render/body_model.hpp"
+#include "liex/render/setups.hpp"
+#include "liex/skeletons/fish.hpp"
+
+namespace liex::pipeline {
+
+enum class Preset { quick, standard, paper };
+
+inline Preset parse_preset(const std::string& s) {
+  if (s == "quick") return Preset::quick;
+  if (s == "standard") return Preset::standard;
+  if (s == "paper") return Preset::paper;
+  throw std::invalid_argument("unknown preset '" + s + "' (expected quick, standard or paper)");
+}
+inline const char* preset_name(Preset p) {
+  return p == Preset::quick ? "quick" : p == Preset::standard ? "standard" : "paper";
+}
+
+struct DataPlan {
+  std::vector<std::string> train_files, test_files;  ///< relative to the data folder (empty: sampler)
+  int train_stride = 1, test_stride = 1;             ///< keep every n-th frame of the files
+  int train_frames = 0, test_frames = 0;             ///< cap (files) or count (sampler); 0 = no cap
+  double to_mm = 1.0;                                ///< file units → mm
+};
+
+struct PipelineConfig {
+  render::Species species = render::Species::mouse;
+  Preset preset = Preset::quick;
+  DataPlan data;
+  ObjectViewOptions view;
+  LieXTrainingOptions training;
+  EstimatorOptions estimator;  ///< K_t and the candidate selection at test time
+};
+
+namespace preset_detail {
+
+inline void forest(learn::ForestParams& f, int trees, int depth, int features, int thresholds, int min_samples) {
+  f.trees = trees;
+  f.tree.max_depth = depth;
+  f.tree.candidate_features = features;
+  f.tree.candidate_thresholds = thresholds;
+  f.tree.min_samples = min_samples;
+}
+
+inline void patch(PipelineConfig& c, float side_mm) {
+  c.training.cascade.sampling.half_x = c.training.cascade.sampling.half_y = side_mm / 2;
+  c.training.metric.sampling.half_x = c.training.metric.sampling.half_y = side_mm / 2;
+}
+
+}  // namespace preset_detail
+
+/// The configuration of `species` under `preset`.
+inline PipelineConfig make_config(render::Species species, Preset preset) {
+  using namespace preset_detail;
+  PipelineConfig c;
+  c.species = species;
+  c.preset = preset;
+  const bool quick = preset == Preset::quick, paper = preset == Preset::paper;
+  auto& t = c.training;
+  auto& cf = t.cascade_forest;
+  auto& mf = t.metric_forest;
+  // Shared by the species; overridden below where they differ.
+  t.initial_poses = quick ? 4 : paper ? 10 : 6;
+  t.metric.perturbations_per_image = 8;
+  t.metric_outputs_per_image = quick ? 4 : 8;
+  forest(cf, quick ? 3 : paper ? 10 : 5, quick ? 12 : paper ? 24 : 20, quick ? 100 : paper ? 8000 : 500, quick ? 8 : 16,
+         quick ? 5 : 5);
+  forest(mf, quick ? 6 : paper ? 20 : 12, quick ? 12 : 15, quick ? 200 : paper ? 8000 : 800, quick ? 8 : 16, 5);
+  // The metric averages its leaves: a leaf often holds both good and turned-round candidates, and
+  // the mode of such a bimodal error sample would rank them as if all were good.
+  mf.tree.leaf_mode = learn::LeafMode::mean;
+  t.cascade.rounds = 3;
+  c.estimator.candidates = quick ? 10 : 40;
+
+  switch (species) {
+    case render::Species::mouse: {
+      c.data.train_files = {"bii/mouse/S1.txt", "bii/mouse/S2.txt"};
+      c.data.test_files = {"bii/mouse/S3.txt"};
+      c.data.train_stride = quick ? 10 : paper ? 1 : 2;
+      c.data.test_stride = quick ? 20 : paper ? 1 : 4;
+      c.view.foreground.far = static_cast<float>(render::setups::mouse_floor_mm - 4.0);
+      patch(c, 100.0f);
+      break;
+    }
+    case render::Species::fish: {
+      c.data.train_files = {"bii/fish/S2.txt", "bii/fish/S3.txt"};
+      c.data.test_files = {"bii/fish/S4.txt"};
+      c.data.to_mm = fish_units_to_mm;
+      c.data.train_stride = quick ? 3 : 1;
+      c.data.test_stride = quick ? 3 : 1;
+      c.view.foreground.far = static_cast<float>(render::setups::fish_tank_bottom_mm - 0.3);
+      patch(c, 25.0f);
+      t.cascade.rounds = quick ? 3 : 7;
+      if (paper) cf.trees = 3;
+      break;
+    }
+    case render::Species::hand: {
+      c.data.train_frames = quick ? 400 : paper ? 8000 : 3000;
+      c.data.test_frames = quick ? 60 : paper ? 1000 : 400;
+      c.view.foreground.far = static_cast<float>(render::setups::hand_wall_mm - 500.0);
+      patch(c, 100.0f);
+      if (paper) mf.tree.max_depth = 20;
+      if (!quick) c.estimator.candidates = 20;
+      break;
+    }
+  }
+  if (quick) c.training.metric_holdout = 0.25;
+  return c;
+}
+
+
+/// Overrides one parameter of `c` from "key=value" (the --set option of the species programs).
+/// Keys: K, K_t, C, patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations, train.stride, test.stride,
+/// train.frames, test.frames, and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
+/// with leaf = mean | mode, and {cascade,metric}.surface (share of surface-relative tests).
+inline void apply_override(PipelineConfig& c, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set '" + assignment + "': expected key=value");
+  const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  const auto number = [&]() {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(value, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != value.size() || value.empty())
+      throw std::invalid_argument("--set " + key + ": '" + value + "' is not a number");
+    return v;
+  };
+  const auto integer = [&]() { return static_cast<int>(number()); };
+  auto& t = c.training;
+  if (key == "K") t.initial_poses = integer();
+  else if (key == "K_t") c.estimator.candidates = integer();
+  else if (key == "C") t.cascade.rounds = integer();
+  else if (key == "patch") preset_detail::patch(c, static_cast<float>(number()));
+  else if (key == "cascade.surface") t.cascade.sampling.surface_fraction = static_cast<float>(number());
+  else if (key == "metric.surface") t.metric.sampling.surface_fraction = static_cast<float>(number());
+  else if (key == "metric.patch")
+    t.metric.sampling.half_x = t.metric.sampling.half_y = static_cast<float>(number()) / 2;
+  else if (key == "cascade.patch")
+    t.cascade.sampling.half_x = t.cascade.sampling.half_y = static_cast<float>(number()) / 2;
+  else if (key == "folds") t.metric_folds = integer();
+  else if (key == "holdout") t.metric_holdout = number();
+  else if (key == "outputs") t.metric_outputs_per_image = integer();
+  else if (key == "perturbations") t.metric.perturbations_per_image = integer();
+  else if (key == "train.stride") c.data.train_stride = integer();
+  else if (key == "test.stride") c.data.test_stride = integer();
+  else if (key == "train.frames") c.data.train_frames = integer();
+  else if (key == "test.frames") c.data.test_frames = integer();
+  else if (key.starts_with("cascade.") || key.starts_with("metric.")) {
+    learn::ForestParams& f = key.starts_with("cascade.") ? t.cascade_forest : t.metric_forest;
+    const std::string field = key.substr(key.find('.') + 1);
+    if (field == "trees") f.trees = integer();
+    else if (field == "depth") f.tree.max_depth = integer();
+    else if (field == "features") f.tree.candidate_features = integer();
+    else if (field == "thresholds") f.tree.candidate_thresholds = integer();
+    else if (field == "min_samples") f.tree.min_samples = integer();
+    else if (field == "leaf" && (value == "mean" || value == "mode"))
+      f.tree.leaf_mode = value == "mean" ? learn::LeafMode::mean : learn::LeafMode::mean_shift;
+    else throw std::invalid_argument("--set: unknown forest parameter '" + key + "' or value '" + value + "'");
+  } else {
+    throw std::invalid_argument("--set: unknown parameter '" + key + "'");
+  }
+}
+
+}  // namespace liex::pipeline

@@ -1,0 +1,174 @@
+// Training a complete Lie-X estimator from a rendered data set: K initial poses per training image
+// → cascade (Algorithm 2) → learned metric (SPEC §6) → PoseEstimator.
+//
+// The metric's training set: `perturbations_per_image` perturbed ground truths of every training
+// image (the paper's n_m = 8·n_t), plus — beyond the paper — the cascade's own outputs on a held-out
+// fraction of the training images that the cascade was not trained on. On its training images a
+// cascade rarely shows its failure modes (e.g. a body turned the wrong way round), so without these
+// the metric never learns to recognise them. Two ways to get such honest outputs:
+//   metric_folds ≥ 2: cross-fitting — a cascade is trained on all folds but one and run on the
+//     images of the left-out fold, for every fold; the final cascade is then trained on all images
+//     (costs about one more cascade training, keeps all images for the cascade);
+//   otherwise metric_holdout: a fraction of the images is kept out of the cascade's training.
+// `metric_folds = 0, metric_holdout = 0` gives the paper's recipe.
+#pragma once
+
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include "liex/estimation/estimator.hpp"
+#include "liex/learn/random_forest.hpp"
+#include "liex/pipeline/dataset.hpp"
+
+namespace liex::pipeline {
+
+struct LieXTrainingOptions {
+  int initial_poses = 6;  ///< K per training image
+  InitialPoseOptions initial;
+  CascadeOptions cascade;
+  learn::ForestParams cascade_forest;
+  MetricOptions metric;
+  learn::ForestParams metric_forest;
+  int metric_folds = 0;               ///< ≥ 2: cross-fitted cascade outputs for the metric (see above)
+  double metric_holdout = 0.2;        ///< fraction of training images held out of the cascade (metric_folds < 2)
+  int metric_outputs_per_image = 8;   ///< cascade outputs per held-out image added to the metric's set
+  int threads = 0;
+  std::uint64_t seed = 1;
+  bool quiet = true;
+};
+
+struct TrainingReport {
+  double cascade_seconds = 0, metric_seconds = 0, fold_seconds = 0;
+  int cascade_images = 0, cascade_instances = 0, metric_samples = 0;
+};
+
+namespace train_detail {
+
+template <KinematicModel M>
+std::vector<TrainingInstance<M>> initial_instances(const M& model, const RenderedDataset<M>& train,
+                                                   const std::vector<int>& images, const LieXTrainingOptions& o) {
+  std::vector<TrainingInstance<M>> instances;
+  std::vector<PoseCandidate<M>> init;
+  for (int e : images) {
+    Rng rng = make_stream(o.seed, static_cast<std::uint64_t>(e));
+    initial_poses(model, train.starts[static_cast<std::size_t>(e)], o.initial_poses, rng, init, o.initial);
+    for (auto& c : init) instances.push_back({e, c});
+  }
+  return instances;
+}
+
+template <KinematicModel M, class Learner>
+Cascade<M, Learner> train_cascade(const M& model, const RenderedDataset<M>& train, const std::vector<int>& images,
+                                  const LieXTrainingOptions& o, const std::string& name, int* instance_count = nullptr) {
+  auto instances = initial_instances(model, train, images, o);
+  if (instance_count) *instance_count = static_cast<int>(instances.size());
+  CascadeOptions co = o.cascade;
+  co.threads = o.threads;
+  co.quiet = o.quiet;
+  co.seed = mix_seed(o.seed ^ 0xCA5CADEull);
+  co.name = name;
+  learn::ForestParams cf = o.cascade_forest;
+  cf.threads = o.threads;
+  return Cascade<M, Learner>::train(model, train.examples, instances, co, cf);
+}
+
+/// `per` cascade outputs (from fresh initial poses) on each image of `images`, appended to `out`.
+template <KinematicModel M, class Learner>
+void cascade_outputs(const M& model, const Cascade<M, Learner>& cascade, const RenderedDataset<M>& train,
+                     const std::vector<int>& images, const LieXTrainingOptions& o, std::vector<TrainingInstance<M>>& out) {
+  const int per = std::max(1, o.metric_outputs_per_image);
+  const std::size_t first = out.size();
+  out.resize(first + images.size() * static_cast<std::size_t>(per));
+  ThreadPool pool(o.threads);
+  pool.parallel_for(0, static_cast<std::ptrdiff_t>(images.size()), [&](std::ptrdiff_t i) {
+    const int e = images[static_cast<std::size_t>(i)];
+    Rng rng = make_stream(mix_seed(o.seed ^ 0x4E7A1Cull), static_cast<std::uint64_t>(e));
+    std::vector<PoseCandidate<M>> local;
+    initial_poses(model, train.starts[static_cast<std::size_t>(e)], per, rng, local, o.initial);
+    for (int k = 0; k < per; ++k) {
+      cascade.apply(model, train.examples[static_cast<std::size_t>(e)].view, local[static_cast<std::size_t>(k)]);
+      out[first + static_cast<std::size_t>(i * per + k)] = {e, std::move(local[static_cast<std::size_t>(k)])};
+    }
+  });
+}
+
+
+/// Trains the metric on perturbed truths plus `outputs` and assembles the estimator.
+template <KinematicModel M, class Learner>
+PoseEstimator<M, Learner, Learner> finish_training(const M& model, const RenderedDataset<M>& train,
+                                                   Cascade<M, Learner> cascade, std::vector<TrainingInstance<M>> outputs,
+                                                   const LieXTrainingOptions& o, const EstimatorOptions& estimator_options,
+                                                   TrainingReport rep, std::chrono::steady_clock::time_point t0,
+                                                   TrainingReport* report) {
+  MetricOptions mo = o.metric;
+  mo.seed = mix_seed(o.seed ^ 0x3E721Cull);
+  mo.quiet = o.quiet;
+  learn::ForestParams mf = o.metric_forest;
+  mf.threads = o.threads;
+  auto metric = LearnedMetric<M, Learner>::train(model, train.examples, mo, mf, outputs);
+  rep.metric_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep.metric_samples = train.size() * std::max(1, mo.perturbations_per_image) + static_cast<int>(outputs.size());
+  if (!o.quiet)
+    std::fprintf(stderr, "[train] cascade %.1f s (%d images, %d instances)%s, metric %.1f s (%d samples)\n",
+                 rep.cascade_seconds, rep.cascade_images, rep.cascade_instances,
+                 rep.fold_seconds > 0 ? (", cross-fitting " + std::to_string(static_cast<int>(rep.fold_seconds)) + " s").c_str() : "",
+                 rep.metric_seconds, rep.metric_samples);
+  if (report) *report = rep;
+  EstimatorOptions eo = estimator_options;
+  eo.initial = o.initial;
+  return PoseEstimator<M, Learner, Learner>(model, std::move(cascade), std::move(metric), eo);
+}
+
+}  // namespace train_detail
+
+template <KinematicModel M, class Learner = learn::RandomForestRegressor<PoseIndexedFeature>>
+PoseEstimator<M, Learner, Learner> train_lie_x(const M& model, const RenderedDataset<M>& train,
+                                               const LieXTrainingOptions& o, const EstimatorOptions& estimator_options,
+                                               TrainingReport* report = nullptr) {
+  using namespace train_detail;
+  if (train.size() == 0) throw std::invalid_argument("train_lie_x: empty training set");
+  const int n = train.size();
+  const std::string name = o.cascade.name;
+  TrainingReport rep;
+  std::vector<TrainingInstance<M>> outputs;
+  std::vector<int> cascade_images;
+  auto t0 = std::chrono::steady_clock::now();
+  double fold_seconds = 0;
+  if (o.metric_folds >= 2) {
+    // Image e belongs to fold e mod k: each fold spans the whole pose range.
+    const int k = std::min(o.metric_folds, n);
+    for (int f = 0; f < k; ++f) {
+      std::vector<int> in, out;
+      for (int e = 0; e < n; ++e) (e % k == f ? out : in).push_back(e);
+      if (in.empty() || out.empty()) continue;
+      LieXTrainingOptions fo = o;
+      fo.seed = mix_seed(o.seed ^ (0xF01Dull + static_cast<std::uint64_t>(f)));
+      const auto fold_cascade = train_cascade<M, Learner>(model, train, in, fo, name + " fold " + std::to_string(f + 1));
+      cascade_outputs(model, fold_cascade, train, out, o, outputs);
+    }
+    fold_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (int e = 0; e < n; ++e) cascade_images.push_back(e);
+  } else {
+    const int holdout = o.metric_holdout > 0 ? std::clamp(static_cast<int>(o.metric_holdout * n), 1, n - 1) : 0;
+    // Held-out images: every (n / holdout)-th, so they cover the whole pose range.
+    std::vector<char> held(static_cast<std::size_t>(n), 0);
+    for (int i = 0; i < holdout; ++i) held[static_cast<std::size_t>(static_cast<long>(i) * n / holdout)] = 1;
+    std::vector<int> held_images;
+    for (int e = 0; e < n; ++e) (held[static_cast<std::size_t>(e)] ? held_images : cascade_images).push_back(e);
+    auto cascade = train_cascade<M, Learner>(model, train, cascade_images, o, name, &rep.cascade_instances);
+    rep.cascade_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rep.cascade_images = static_cast<int>(cascade_images.size());
+    t0 = std::chrono::steady_clock::now();
+    cascade_outputs(model, cascade, train, held_images, o, outputs);
+    return finish_training(model, train, std::move(cascade), std::move(outputs), o, estimator_options, rep, t0, report);
+  }
+  auto cascade = train_cascade<M, Learner>(model, train, cascade_images, o, name, &rep.cascade_instances);
+  rep.cascade_images = n;
+  rep.cascade_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - fold_seconds;
+  rep.fold_seconds = fold_seconds;
+  return finish_training(model, train, std::move(cascade), std::move(outputs), o, estimator_options, rep,
+                         std::chrono::steady_clock::now(), report);
+}
+
+}  // namespace liex::pipeline

@@ -1,0 +1,141 @@
+// The species pipelines' library parts: rendered data sets, Lie-X training (both metric recipes),
+// evaluation, presets and their overrides.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <liex/pipeline/evaluation.hpp>
+#include <liex/pipeline/presets.hpp>
+#include <liex/skeletons/mouse.hpp>
+
+#include "common/test_data.hpp"
+
+namespace {
+
+namespace lp = liex::pipeline;
+using Model = liex::MouseSkeleton;
+
+lp::PipelineConfig tiny_config() {
+  auto c = lp::make_config(liex::render::Species::mouse, lp::Preset::quick);
+  c.training.initial_poses = 3;
+  c.training.cascade.rounds = 2;
+  c.training.cascade_forest.trees = 2;
+  c.training.cascade_forest.tree.max_depth = 8;
+  c.training.cascade_forest.tree.candidate_features = 40;
+  c.training.metric_forest.trees = 3;
+  c.training.metric_forest.tree.max_depth = 8;
+  c.training.metric_forest.tree.candidate_features = 60;
+  c.training.metric_outputs_per_image = 3;
+  c.estimator.candidates = 6;
+  return c;
+}
+
+lp::RenderedDataset<Model> sampled_set(const lp::PipelineConfig& c, int frames, std::uint64_t seed, int threads) {
+  const auto setup = liex::render::setups::mouse();
+  lp::DatasetOptions o;
+  o.seed = seed;
+  o.threads = threads;
+  o.keep_full_frames = 2;
+  return lp::render_dataset(Model{}, setup, lp::poses_from_sampler(setup, frames, seed), c.view, o);
+}
+
+TEST(PipelineDataset, RenderingIsIndependentOfTheThreadCount) {
+  const auto c = tiny_config();
+  const auto one = sampled_set(c, 12, 5, 1), two = sampled_set(c, 12, 5, 2);
+  ASSERT_EQ(one.size(), 12);
+  ASSERT_EQ(two.size(), 12);
+  EXPECT_EQ(one.full_frames.size(), 2u);
+  for (int f = 0; f < one.size(); ++f) {
+    const auto& a = *one.examples[static_cast<std::size_t>(f)].view.depth;
+    const auto& b = *two.examples[static_cast<std::size_t>(f)].view.depth;
+    ASSERT_EQ(a.width(), b.width());
+    ASSERT_EQ(a.height(), b.height());
+    for (int v = 0; v < a.height(); ++v)
+      for (int u = 0; u < a.width(); ++u) ASSERT_EQ(a(u, v), b(u, v)) << "frame " << f;
+    EXPECT_EQ(one.starts[static_cast<std::size_t>(f)], two.starts[static_cast<std::size_t>(f)]);
+    // Views point at the data set's own crops, and the start lies near the true pose.
+    EXPECT_EQ(one.examples[static_cast<std::size_t>(f)].view.depth, &one.crops[static_cast<std::size_t>(f)]);
+    EXPECT_LT((one.starts[static_cast<std::size_t>(f)] - one.examples[static_cast<std::size_t>(f)].truth[2].translation()).norm(), 40.0);
+  }
+}
+
+TEST(PipelineDataset, RealMouseFramesAreFittedStridedAndCapped) {
+  LIEX_REQUIRE_DATA("bii/mouse/S3.txt");
+  const Model model;
+  const auto poses = lp::poses_from_files(liex::render::Species::mouse, model, {liex_test::data_dir() / "bii/mouse/S3.txt"},
+                                          {}, 50, 20);
+  ASSERT_EQ(poses.samples.size(), 20u);  // 2071 frames / 50 = 42 kept, capped to 20 spread over the file
+  EXPECT_EQ(poses.origin.front(), "S3.txt:0");
+  EXPECT_NE(poses.origin.back(), "S3.txt:950");  // spread, not the first 20
+  for (const auto& s : poses.samples) {
+    EXPECT_GT(s.scale, 0.6);
+    EXPECT_LT(s.scale, 1.5);
+    EXPECT_GT(s.position(0).z(), 700.0);  // in front of the camera (liex coordinates)
+  }
+  EXPECT_THROW(lp::poses_from_files(liex::render::Species::mouse, model, {"/nonexistent/S9.txt"}, {}, 1, 0),
+               std::runtime_error);
+}
+
+TEST(PipelineTraining, LieXBeatsItsSingleInitialPoseAblationAndReportsAgreement) {
+  const auto c = tiny_config();
+  const Model model;
+  const auto train = sampled_set(c, 160, 11, 0);
+  const auto test = sampled_set(c, 24, 12, 0);
+  for (int folds : {0, 2}) {
+    auto cfg = c;
+    cfg.training.metric_folds = folds;
+    lp::TrainingReport rep;
+    auto estimator = lp::train_lie_x(model, train, cfg.training, cfg.estimator, &rep);
+    EXPECT_EQ(rep.cascade_images, folds ? 160 : 160 - static_cast<int>(cfg.training.metric_holdout * 160));
+    EXPECT_EQ(estimator.cascade().stages().size(), 4u * 2u);
+    auto single = cfg.estimator;
+    single.candidates = 1;
+    lp::MetricAgreement agreement;
+    const auto r1 = lp::run_lie_x("single", estimator, single, test, 3, {});
+    const auto rk = lp::run_lie_x("liex", estimator, cfg.estimator, test, 3, {}, &agreement);
+    EXPECT_EQ(rk.errors.frames, 24);
+    EXPECT_TRUE(std::isfinite(rk.errors.mean_joint_error_mm));
+    EXPECT_LT(rk.errors.mean_joint_error_mm, r1.errors.mean_joint_error_mm) << "folds " << folds;
+    EXPECT_EQ(agreement.candidates, 24 * 6);
+    EXPECT_GT(agreement.spearman, 0.0);
+    EXPECT_LE(agreement.oracle_error_mm, rk.errors.mean_joint_error_mm);
+    EXPECT_GT(rk.nodes_per_frame, r1.nodes_per_frame);
+    // Same seed → same predictions.
+    const auto again = lp::run_lie_x("liex", estimator, cfg.estimator, test, 3, {});
+    EXPECT_EQ(again.predictions.points, rk.predictions.points);
+  }
+}
+
+TEST(PipelinePresets, SpeciesParametersAndOverrides) {
+  const auto fish = lp::make_config(liex::render::Species::fish, lp::Preset::paper);
+  EXPECT_EQ(fish.training.cascade.rounds, 7);
+  EXPECT_EQ(fish.training.cascade_forest.trees, 3);
+  EXPECT_EQ(fish.training.cascade_forest.tree.max_depth, 24);
+  EXPECT_EQ(fish.training.cascade_forest.tree.candidate_features, 8000);
+  EXPECT_FLOAT_EQ(2 * fish.training.cascade.sampling.half_x, 25.0f);
+  EXPECT_EQ(fish.estimator.candidates, 40);
+  const auto hand = lp::make_config(liex::render::Species::hand, lp::Preset::paper);
+  EXPECT_EQ(hand.estimator.candidates, 20);
+  EXPECT_EQ(hand.training.metric_forest.tree.max_depth, 20);
+  EXPECT_EQ(hand.training.metric_forest.trees, 20);
+  const auto mouse = lp::make_config(liex::render::Species::mouse, lp::Preset::paper);
+  EXPECT_EQ(mouse.training.cascade_forest.trees, 10);
+  EXPECT_EQ(mouse.training.metric_forest.tree.max_depth, 15);
+  EXPECT_FLOAT_EQ(2 * mouse.training.cascade.sampling.half_x, 100.0f);
+
+  auto c = lp::make_config(liex::render::Species::mouse, lp::Preset::quick);
+  lp::apply_override(c, "metric.trees=17");
+  lp::apply_override(c, "K_t=7");
+  lp::apply_override(c, "cascade.leaf=mean");
+  lp::apply_override(c, "metric.patch=30");
+  EXPECT_EQ(c.training.metric_forest.trees, 17);
+  EXPECT_EQ(c.estimator.candidates, 7);
+  EXPECT_EQ(c.training.cascade_forest.tree.leaf_mode, liex::learn::LeafMode::mean);
+  EXPECT_FLOAT_EQ(c.training.metric.sampling.half_x, 15.0f);
+  EXPECT_THROW(lp::apply_override(c, "metric.trees"), std::invalid_argument);
+  EXPECT_THROW(lp::apply_override(c, "metric.trees=many"), std::invalid_argument);
+  EXPECT_THROW(lp::apply_override(c, "nonsense=1"), std::invalid_argument);
+  EXPECT_THROW(lp::parse_preset("fast"), std::invalid_argument);
+}
+
+}  // namespace
