@@ -5,6 +5,7 @@
 //                --train-subjects 1,3,5,7,9 --features both --json out.json --out DIR/results
 //   liex-actions --convert utkinect --data ../shared/data/utkinect --out build/actions/utkinect
 //   liex-actions --convert florence3d --data ../shared/data/florence3d --out build/actions/florence3d
+//   liex-actions --fish-synthetic --features both --continuous 3000 --json fish.json --out DIR
 //
 // The manifest is a CSV `sequence,label,subject` (liex/action/manifest.hpp); each sequence is a pose
 // sequence file (one frame per line, J joints × x y z, NaN = missing) in the skeleton file's joint
@@ -12,6 +13,8 @@
 // frame by frame, resampled to 32 frames, and described by the {4, 2, 1} temporal pyramid
 // (docs/actions.md). --features both evaluates the Lie features, the joint features and their
 // concatenation; the top level of --json is the concatenation, "by_features" holds each kind.
+// --fish-synthetic generates the synthetic fish action set (docs/actions.md §10-12) instead of reading
+// a manifest; its --json top level is the Lie result and "by_features" holds lie and joints.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,6 +27,9 @@
 #include <vector>
 
 #include <liex/action.hpp>
+#include <liex/action/continuous.hpp>
+#include <liex/action/fish_actions.hpp>
+#include <liex/action/fish_recording.hpp>
 #include <liex/io/pose_sequence.hpp>
 #include <liex/kinematics.hpp>
 
@@ -42,8 +48,17 @@ struct Settings {
   std::string compact_groups, group_twist = "relative";
   int frames = 32, min_frames = 7, fit_iterations = 20, threads = 0, repeats = 1;
   bool per_frame_scale = false, quiet = false;
+  // --fish-synthetic mode.
+  bool fish_synthetic = false;
+  std::string fish_noise = "tracker";
+  int fish_train = 426, fish_test = 173, fish_max_frames = 135, continuous = 0, window = 32, stride = 4;
+  int min_bout = 5, stitch_gap = 4;
+  float threshold = 0.4f;
   liex::ActionClassifierParams forest;
 };
+
+// The long recording's seed, derived from --seed (a different stream from the sequence set's).
+std::uint64_t mix_recording_seed(std::uint64_t seed) { return liex::mix_seed(seed ^ 0x636f6e74ULL); }
 
 void log(const Settings& st, const std::string& line) {
   if (!st.quiet) std::fprintf(stderr, "[liex-actions] %s\n", line.c_str());
@@ -119,7 +134,7 @@ nlohmann::ordered_json evaluation_json(const liex::ActionEvaluation& ev, const s
 }
 
 void write_outputs(const Settings& st, const liex::ActionEvaluation& ev, const liex::ActionFeatureSet& test,
-                   const std::string& kind, const std::string& dataset, const Model& model) {
+                   const std::string& kind, const std::string& dataset, const std::string& skeleton_name) {
   if (st.out_dir.empty()) return;
   const fs::path out(st.out_dir);
   fs::create_directories(out);
@@ -138,7 +153,7 @@ void write_outputs(const Settings& st, const liex::ActionEvaluation& ev, const l
       << ev.probabilities[k][static_cast<std::size_t>(ev.predicted[k])] << '\n';
   }
   if (!p) throw std::runtime_error((out / ("predictions_" + kind + ".csv")).string() + ": write failed");
-  ev.model.save(out / ("model_" + kind + ".liex"), model.skeleton_name());
+  ev.model.save(out / ("model_" + kind + ".liex"), skeleton_name);
 }
 
 int run_convert(const Settings& st) {
@@ -267,7 +282,7 @@ int run_experiment(const Settings& st) {
                 part.kind.c_str(), part.dims, 100.0 * ev.metrics.accuracy, ev.metrics.correct, ev.metrics.total,
                 100.0 * ev.metrics.mean_class_accuracy, ev.train_seconds);
     std::printf("%s", liex::format_confusion_text(ev.metrics).c_str());
-    write_outputs(st, ev, te, part.kind, dataset, model);
+    write_outputs(st, ev, te, part.kind, dataset, model.skeleton_name());
     nlohmann::ordered_json j = evaluation_json(ev, part.kind, part.dims);
     if (st.repeats > 1) {
       // The same split with R_a trained from further seeds: the spread of the accuracy over forests.
@@ -306,6 +321,191 @@ int run_experiment(const Settings& st) {
   return 0;
 }
 
+// --fish-synthetic: the generated fish action set (liex/action/fish_actions.hpp), ground-truth poses
+// plus tracker noise, fish 1-5 train / 6-7 test; optionally --continuous FRAMES: a long recording of
+// a test fish labelled frame by frame with a sliding window (liex/action/continuous.hpp).
+int run_fish_synthetic(const Settings& st) {
+  using Fish = liex::FishSkeleton;
+  const Fish fish;
+  liex::FishActionOptions fo;
+  fo.seed = st.forest.seed;
+  fo.n_train = st.fish_train;
+  fo.n_test = st.fish_test;
+  fo.max_frames = st.fish_max_frames;
+  fo.noisy = st.fish_noise == "tracker";
+  fo.threads = st.threads;
+  if (st.fish_noise == "pipeline")
+    throw std::invalid_argument("--fish-noise pipeline (render every frame, estimate with a trained fish model) needs the "
+                                "fish estimation pipeline, which is not available yet: plug it into "
+                                "FishActionOptions::estimate (docs/actions.md §10)");
+  auto t0 = std::chrono::steady_clock::now();
+  const liex::FishActionSet set = liex::generate_fish_actions(fo);
+  const double gen_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  int shortest = 1 << 30, longest = 0;
+  for (const auto& t : set.tracks) shortest = std::min(shortest, t.size()), longest = std::max(longest, t.size());
+  log(st, "generated " + std::to_string(set.tracks.size()) + " fish action sequences");
+
+  liex::ActionExtractionOptions<double> xo;
+  xo.descriptor.frames = st.frames;
+  xo.descriptor.min_frames = st.min_frames;
+  xo.descriptor.compact = liex::CompactLieForm::fish();
+  xo.threads = st.threads;
+  xo.skip_unusable = false;
+  const liex::ActionFeatureKind kind = liex::parse_action_feature_kind(st.features);
+  t0 = std::chrono::steady_clock::now();
+  const liex::ActionFeatureSet all = liex::extract_action_features(
+      fish, set.samples, [&](int i) { return set.tracks[static_cast<std::size_t>(i)]; }, kind, xo);
+  const double feature_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto [train_all, test_all] = liex::split_by_subject(all, set.train_subjects);
+
+  const liex::ActionDescriptor<Fish> desc(fish, xo.descriptor);
+  struct Part {
+    std::string kind;
+    int begin, dims;
+  };
+  std::vector<Part> parts;
+  if (kind == liex::ActionFeatureKind::lie || kind == liex::ActionFeatureKind::both) parts.push_back({"lie", 0, desc.lie_dims()});
+  if (kind == liex::ActionFeatureKind::joints) parts.push_back({"joints", 0, desc.joint_dims()});
+  if (kind == liex::ActionFeatureKind::both) parts.push_back({"joints", desc.lie_dims(), desc.joint_dims()});
+
+  std::printf("dataset             synthetic fish actions (seed %llu, %s)\n", static_cast<unsigned long long>(fo.seed),
+              fo.noisy ? "ground truth + tracker noise" : "ground truth");
+  std::printf("sequences           %d (train %d: fish 1-5, test %d: fish 6-7), %d-%d frames\n", all.size(),
+              train_all.size(), test_all.size(), shortest, longest);
+  std::printf("classes             %zu\n", all.classes.size());
+  std::printf("generation time     %.2f s\ndescriptor time     %.2f s\n", gen_seconds, feature_seconds);
+  std::printf("R_a                 %d trees, depth %d\n", st.forest.trees, st.forest.max_depth);
+
+  nlohmann::ordered_json doc, by = nlohmann::ordered_json::object();
+  std::optional<liex::ActionClassifier> lie_model;
+  for (const Part& part : parts) {
+    const liex::ActionFeatureSet tr = train_all.rows(part.begin, part.dims), te = test_all.rows(part.begin, part.dims);
+    const std::string tag = part.kind + ":" + std::to_string(part.dims);
+    const liex::ActionEvaluation ev = liex::train_and_evaluate(tr, te, st.forest, tag);
+    std::printf("\n== %s features (%d dims): accuracy %.2f%% (%d / %d), mean class accuracy %.2f%%, R_a training %.2f s\n",
+                part.kind.c_str(), part.dims, 100.0 * ev.metrics.accuracy, ev.metrics.correct, ev.metrics.total,
+                100.0 * ev.metrics.mean_class_accuracy, ev.train_seconds);
+    std::printf("%s", liex::format_confusion_text(ev.metrics).c_str());
+    write_outputs(st, ev, te, part.kind, "synthetic fish actions", "fish");
+    nlohmann::ordered_json j = evaluation_json(ev, part.kind, part.dims);
+    if (parts.size() == 1) doc = j;
+    else by[part.kind] = j;
+    if (part.kind == "lie") lie_model = ev.model;
+  }
+  if (parts.size() > 1) {  // top level: the paper's comparison, Lie features first
+    doc = by["lie"];  // "features": "lie"; each kind in "by_features"
+    doc["by_features"] = by;
+    std::printf("\nLie minus joints: %+.2f points\n",
+                100.0 * (by["lie"]["accuracy"].get<double>() - by["joints"]["accuracy"].get<double>()));
+  }
+  doc["dataset"] = "fish-synthetic";
+  doc["seed"] = fo.seed;
+  doc["noise"] = st.fish_noise;
+  doc["train_subjects"] = set.train_subjects;
+  doc["test_subjects"] = liex::fish_test_subjects();
+  doc["frames_min"] = shortest;
+  doc["frames_max"] = longest;
+  doc["generation_seconds"] = gen_seconds;
+  doc["feature_seconds"] = feature_seconds;
+  doc["forest"] = {{"trees", st.forest.trees}, {"max_depth", st.forest.max_depth}, {"min_samples", st.forest.min_samples},
+                   {"candidate_features", st.forest.candidate_features}, {"seed", st.forest.seed}};
+
+  if (st.continuous > 0) {
+    if (!lie_model) throw std::invalid_argument("--continuous needs the Lie features (--features lie or both)");
+    liex::FishRecordingOptions ro;
+    ro.frames = st.continuous;
+    ro.seed = mix_recording_seed(fo.seed);
+    ro.noisy = fo.noisy;
+    const liex::FishRecording rec = liex::generate_fish_recording(ro);
+    liex::SlidingWindowOptions wo;
+    wo.window = st.window;
+    wo.stride = st.stride;
+    wo.descriptor = xo.descriptor;
+    wo.threads = st.threads;
+    liex::BoutOptions bo;
+    bo.threshold = st.threshold;
+    bo.min_bout = st.min_bout;
+    bo.stitch_gap = st.stitch_gap;
+
+    // R_a for windows: trained on the windows of one recording per training fish (1-5), each as
+    // long as the test recording, labelled by their centre frame.
+    std::vector<liex::PoseTrack<Fish>> train_recs;
+    std::vector<std::vector<int>> train_labels;
+    std::vector<std::string> train_fish;
+    for (int f = 1; f <= 5; ++f) {
+      liex::FishRecordingOptions tro = ro;
+      tro.fish = f;
+      tro.seed = mix_recording_seed(fo.seed + static_cast<std::uint64_t>(f));
+      liex::FishRecording r = liex::generate_fish_recording(tro);
+      train_recs.push_back(std::move(r.track));
+      train_labels.push_back(std::move(r.labels));
+      train_fish.push_back(std::to_string(f));
+    }
+    t0 = std::chrono::steady_clock::now();
+    const liex::ActionFeatureSet windows =
+        liex::window_training_set(fish, train_recs, train_labels, all.classes, train_fish, wo);
+    const liex::ActionClassifier window_model =
+        liex::ActionClassifier::train(windows.features, windows.labels, windows.classes, st.forest, "lie:window");
+    const double window_train_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    nlohmann::ordered_json cj;
+    cj["frames"] = st.continuous;
+    cj["fish"] = ro.fish;
+    cj["true_segments"] = rec.segments.size();
+    cj["window"] = wo.window;
+    cj["stride"] = wo.stride;
+    cj["threshold"] = bo.threshold;
+    cj["min_bout"] = bo.min_bout;
+    cj["stitch_gap"] = bo.stitch_gap;
+    cj["training_windows"] = windows.size();
+    cj["window_training_seconds"] = window_train_seconds;
+    auto evaluate = [&](const liex::ActionClassifier& model, const std::string& name, bool primary) {
+      const auto t1 = std::chrono::steady_clock::now();
+      const Eigen::MatrixXf p = liex::label_frames(fish, rec.track, model, wo);
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+      const std::vector<liex::Bout> bouts = liex::extract_bouts(p, bo);
+      const std::vector<int> argmax = liex::threshold_labels(p, 0.0f);
+      const std::vector<int> final_labels = liex::bouts_to_frame_labels(bouts, static_cast<int>(p.cols()));
+      const liex::ActionMetrics raw = liex::frame_metrics(rec.labels, argmax, all.classes);
+      const liex::ActionMetrics post = liex::frame_metrics(rec.labels, final_labels, all.classes);
+      int unlabelled = 0;
+      for (int l : final_labels) unlabelled += l < 0 ? 1 : 0;
+      std::printf("\n== continuous labelling, R_a trained on %s: %d frames of fish %d (%zu actions), window %d, "
+                  "stride %d, %.2f s\n", name.c_str(), st.continuous, ro.fish, rec.segments.size(), wo.window, wo.stride,
+                  seconds);
+      std::printf("frame accuracy      %.2f%% (argmax), %.2f%% after bouts (threshold %.2f, min bout %d, stitch gap %d; "
+                  "%d frames unlabelled)\n", 100.0 * raw.accuracy, 100.0 * post.accuracy,
+                  static_cast<double>(bo.threshold), bo.min_bout, bo.stitch_gap, unlabelled);
+      std::printf("bouts               %zu found, %zu true\n", bouts.size(), rec.segments.size());
+      std::printf("%s", liex::format_confusion_text(post).c_str());
+      nlohmann::ordered_json j;
+      j["frame_accuracy_argmax"] = raw.accuracy;
+      j["frame_accuracy"] = post.accuracy;
+      j["macro_f1"] = post.macro_f1;
+      j["macro_f1_argmax"] = raw.macro_f1;
+      j["unlabelled_frames"] = unlabelled;
+      j["bouts"] = bouts.size();
+      j["seconds"] = seconds;
+      nlohmann::ordered_json pc = nlohmann::ordered_json::object();
+      for (std::size_t c = 0; c < all.classes.size(); ++c)
+        pc[all.classes[c]] = {{"precision", post.per_class[c].precision}, {"recall", post.per_class[c].recall},
+                              {"f1", post.per_class[c].f1}, {"f1_argmax", raw.per_class[c].f1}};
+      j["per_class"] = pc;
+      if (primary && !st.out_dir.empty()) {
+        fs::create_directories(st.out_dir);
+        liex::write_bouts_csv(fs::path(st.out_dir) / "bouts.csv", bouts, all.classes);
+        liex::write_frame_labels_csv(fs::path(st.out_dir) / "frame_labels.csv", final_labels, p, all.classes, &rec.labels);
+      }
+      return j;
+    };
+    cj["window_trained"] = evaluate(window_model, "recording windows of fish 1-5", true);
+    cj["sequence_trained"] = evaluate(*lie_model, "the segmented training sequences", false);
+    doc["continuous"] = cj;
+  }
+  if (!st.json_path.empty()) liex_cli::write_json(st.json_path, doc);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -340,13 +540,34 @@ int main(int argc, char** argv) {
   app.add_option("--depth", st.forest.max_depth, "R_a tree depth")->capture_default_str();
   app.add_option("--min-samples", st.forest.min_samples, "R_a: nodes with fewer sequences become leaves")->capture_default_str();
   app.add_option("--mtry", st.forest.candidate_features, "R_a: dimensions tried per split (0 = sqrt(D))")->capture_default_str();
-  app.add_option("--seed", st.forest.seed, "R_a random seed")->capture_default_str();
+  app.add_option("--seed", st.forest.seed, "R_a random seed (--fish-synthetic: also seeds the generated data)")->capture_default_str();
   app.add_option("--repeats", st.repeats, "also train R_a with the next seeds and report the accuracy's spread")
       ->capture_default_str();
   app.add_option("--threads", st.threads, "threads (0 = all)")->capture_default_str();
   app.add_flag("--quiet", st.quiet, "no progress on stderr");
+  app.add_flag("--fish-synthetic", st.fish_synthetic,
+               "generate the synthetic fish action set (9 classes, 7 fish; train fish 1-5, test 6-7) and evaluate R_a");
+  app.add_option("--fish-noise", st.fish_noise, "--fish-synthetic: tracker noise on the ground truth, none, or pipeline "
+                                                "(render + estimate; not available yet)")
+      ->check(CLI::IsMember({"tracker", "none", "pipeline"}))
+      ->capture_default_str();
+  app.add_option("--fish-train", st.fish_train, "--fish-synthetic: training sequences")->capture_default_str();
+  app.add_option("--fish-test", st.fish_test, "--fish-synthetic: test sequences")->capture_default_str();
+  app.add_option("--fish-max-frames", st.fish_max_frames, "--fish-synthetic: longest sequence")->capture_default_str();
+  app.add_option("--continuous", st.continuous,
+                 "--fish-synthetic: also label a long recording of this many frames (test fish 6) frame by frame")
+      ->capture_default_str();
+  app.add_option("--window", st.window, "--continuous: sliding-window length (frames)")->capture_default_str();
+  app.add_option("--stride", st.stride, "--continuous: frames between windows")->capture_default_str();
+  app.add_option("--threshold", st.threshold, "--continuous: minimum probability of a labelled frame")->capture_default_str();
+  app.add_option("--min-bout", st.min_bout, "--continuous: shorter bouts are dropped (frames)")->capture_default_str();
+  app.add_option("--stitch-gap", st.stitch_gap, "--continuous: same-label bouts this close are merged (frames)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   st.forest.threads = st.threads;
 
-  return liex_cli::guarded_main("liex-actions", [&] { return st.convert.empty() ? run_experiment(st) : run_convert(st); });
+  return liex_cli::guarded_main("liex-actions", [&] {
+    if (st.fish_synthetic) return run_fish_synthetic(st);
+    return st.convert.empty() ? run_experiment(st) : run_convert(st);
+  });
 }

@@ -5,7 +5,9 @@
 #   - evaluates the published Lie-X NYU hand predictions with the community protocol (same condition);
 #   - runs the mouse pose-estimation pipeline's quick preset end to end: renders the real trajectories
 #     (S1, S2 train, S3 test; the pose sampler when the data is absent), trains Lie-X, and prints the
-#     paper's table (Lie-X and its two ablations: mean joint error and frames/s).
+#     paper's table (RF baseline, Lie-X and its two ablations: mean joint error and frames/s);
+#   - tracks the mouse test trajectory with that model (per-frame estimation vs Lie-X tracking);
+#   - recognises the nine synthetic fish actions (Lie-algebra vs joint-position features).
 # Output goes to ./demo-output (or $LIEX_DEMO_OUT).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +16,7 @@ build=${LIEX_BUILD_DIR:-build}
 out=${LIEX_DEMO_OUT:-demo-output}
 data=${LIEX_DATA_DIR:-../shared/data}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DLIEX_BUILD_TESTS=OFF -DLIEX_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build "$build" -j "$(nproc)" --target liex-render liex-fit liex-eval liex-mouse
+cmake --build "$build" -j "$(nproc)" --target liex-render liex-fit liex-eval liex-mouse liex-track liex-actions
 bin="$build/examples"
 mkdir -p "$out"
 
@@ -43,4 +45,12 @@ fi
 echo "== liex demo: mouse pose estimation (quick preset: training included, about a minute) =="
 "$bin/liex-mouse" --preset quick --quiet --out "$out/mouse" --json "$out/mouse.json"
 echo "  plots, overlays and per-frame errors in $out/mouse/ (--preset standard gives the reference result)"
+if [[ -f "$data/bii/mouse/S3.txt" ]]; then
+  echo "== liex demo: tracking the first 300 frames of the mouse test track with that model =="
+  "$bin/liex-track" --model "$out/mouse/model.liexmodel" --frames 300 --quiet --out "$out/track" --json "$out/track.json"
+  echo "  per-frame errors and plot in $out/track/"
+fi
+echo "== liex demo: fish action recognition on the synthetic fish action set =="
+"$bin/liex-actions" --fish-synthetic --features both --quiet --json "$out/fish-actions.json" --out "$out/fish-actions" \
+  | grep -E "accuracy|sequences" | head -6
 echo "liex demo: done; everything is in $out/"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Quick start, command 2: build and run the full test suite twice, exactly as CI does:
 #   1. optimised build with -Wall -Wextra -Werror, all tests;
-#   2. AddressSanitizer + UndefinedBehaviorSanitizer build, all tests.
+#   2. AddressSanitizer + UndefinedBehaviorSanitizer build, all tests of the library (the example
+#      programs' command-line tests run in pass 1).
 # Pass --no-sanitize to skip the second pass.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,10 +18,12 @@ ctest --test-dir build-test --output-on-failure -j "$jobs" --timeout 1200
 
 if ((sanitize)); then
   echo "== liex: ASan + UBSan build ==" >&2
+  # The library's code paths run under the sanitizers through the test programs (the fuzz replay
+  # covers the model loaders); the example programs and benchmarks are checked by the first pass.
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLIEX_WERROR=ON -DLIEX_SANITIZE=ON \
-        -DLIEX_BUILD_BENCHMARKS=OFF >/dev/null
+        -DLIEX_BUILD_BENCHMARKS=OFF -DLIEX_BUILD_EXAMPLES=OFF >/dev/null
   cmake --build build-asan -j "$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 2400 -E '^consumer\.|^cli\.species\.'
+    ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 2400 -E '^consumer\.'
 fi
 echo "liex: all tests passed" >&2

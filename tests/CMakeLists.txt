@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test executable per concept folder: tests/<folder>/*.cpp -> liex_test_<folder>.
-set(LIEX_TEST_FOLDERS lie kinematics image io render eval learn tracking estimation action)
+set(LIEX_TEST_FOLDERS lie kinematics image io render eval learn tracking estimation action baseline pipeline)
 foreach(folder IN LISTS LIEX_TEST_FOLDERS)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(NOT sources)
@@ -88,6 +88,23 @@ if(LIEX_BUILD_EXAMPLES)
   add_test(NAME cli.actions.rejects_unknown_skeleton
     COMMAND liex-actions --manifest ${actions_dir}/synthetic/manifest.csv --skeleton no_such_skeleton --train-subjects 1)
   set_tests_properties(cli.actions.rejects_unknown_skeleton PROPERTIES WILL_FAIL ON)
+  # --fish-synthetic on a reduced set (2 sequences per class and fish, ≤ 48 frames, small forests),
+  # with a 400-frame continuous recording; the CSVs it writes; the not-yet-available pipeline mode.
+  add_test(NAME cli.actions.fish_synthetic
+    COMMAND liex-actions --fish-synthetic --fish-train 90 --fish-test 36 --fish-max-frames 48 --features both
+            --trees 10 --depth 10 --min-samples 2 --continuous 400 --quiet
+            --json ${actions_dir}/fish/result.json --out ${actions_dir}/fish/out)
+  set_tests_properties(cli.actions.fish_synthetic PROPERTIES FIXTURES_SETUP actions_fish
+    PASS_REGULAR_EXPRESSION "sequences +126 \\(train 90: fish 1-5, test 36: fish 6-7\\), 7-48 frames.*== lie features \\(252 dims\\): accuracy ([6-9][0-9]|100)\\..*== joints features \\(888 dims\\).*continuous labelling")
+  add_test(NAME cli.actions.fish_bouts_csv COMMAND ${CMAKE_COMMAND} -E cat ${actions_dir}/fish/out/bouts.csv)
+  set_tests_properties(cli.actions.fish_bouts_csv PROPERTIES FIXTURES_REQUIRED actions_fish
+    PASS_REGULAR_EXPRESSION "^start_frame,end_frame,label,mean_probability\n[0-9]+,[0-9]+,[A-Za-z-]+,0\\.[0-9]+\n")
+  add_test(NAME cli.actions.fish_frame_labels_csv COMMAND ${CMAKE_COMMAND} -E cat ${actions_dir}/fish/out/frame_labels.csv)
+  set_tests_properties(cli.actions.fish_frame_labels_csv PROPERTIES FIXTURES_REQUIRED actions_fish
+    PASS_REGULAR_EXPRESSION "^frame,label,probability,truth\n0,[A-Za-z-]+,[01]\\.[0-9]+,[A-Za-z-]+\n")
+  add_test(NAME cli.actions.fish_rejects_pipeline_mode
+    COMMAND liex-actions --fish-synthetic --fish-noise pipeline --fish-train 18 --fish-test 18 --quiet)
+  set_tests_properties(cli.actions.fish_rejects_pipeline_mode PROPERTIES WILL_FAIL ON)
 
   if(EXISTS ${LIEX_DATA_DIR}/florence3d/Florence_dataset_WorldCoordinates.txt)
     add_test(NAME cli.actions.convert_florence3d
@@ -113,4 +130,79 @@ if(LIEX_BUILD_EXAMPLES)
     set_tests_properties(cli.actions.utkinect PROPERTIES FIXTURES_REQUIRED actions_utkinect
       PASS_REGULAR_EXPRESSION "train 100, test 99.*== lie features \\(3360 dims\\): accuracy (8[0-9]|9[0-9]|100)\\.")
   endif()
+endif()
+
+# liex-estimate: a test-only program writes a tiny trained mouse estimator, a corrupted copy and four
+# PNGs (three rendered mice, one empty frame); then model errors and an end-to-end run whose CSV
+# must list every frame (the empty one as no_object) and whose poses must not depend on --threads.
+if(LIEX_BUILD_EXAMPLES)
+  add_executable(liex_make_estimate_fixture estimation/fixture/make_estimate_fixture.cpp)
+  target_include_directories(liex_make_estimate_fixture PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(liex_make_estimate_fixture PRIVATE liex::liex liex_dev_flags)
+  set(estimate_dir ${CMAKE_CURRENT_BINARY_DIR}/cli/estimate)
+  add_test(NAME cli.estimate.fixture COMMAND liex_make_estimate_fixture ${estimate_dir})
+  set_tests_properties(cli.estimate.fixture PROPERTIES FIXTURES_SETUP estimate_fixture)
+  add_test(NAME cli.estimate.rejects_missing_model
+    COMMAND liex-estimate --model ${estimate_dir}/no_such_model.liex --input ${estimate_dir}/input
+            --camera lie-x-mouse-primesense --output ${estimate_dir}/missing.txt)
+  set_tests_properties(cli.estimate.rejects_missing_model PROPERTIES FIXTURES_REQUIRED estimate_fixture
+    PASS_REGULAR_EXPRESSION "liex-estimate: error: model file '[^']*no_such_model\\.liex'")
+  add_test(NAME cli.estimate.rejects_corrupt_model
+    COMMAND liex-estimate --model ${estimate_dir}/corrupt.liex --input ${estimate_dir}/input
+            --camera lie-x-mouse-primesense --output ${estimate_dir}/corrupt.txt)
+  set_tests_properties(cli.estimate.rejects_corrupt_model PROPERTIES FIXTURES_REQUIRED estimate_fixture
+    PASS_REGULAR_EXPRESSION "liex-estimate: error: model file '[^']*corrupt\\.liex': corrupted: payload checksum mismatch")
+  add_test(NAME cli.estimate.rejects_unknown_camera
+    COMMAND liex-estimate --model ${estimate_dir}/model.liex --input ${estimate_dir}/input
+            --camera no-such-camera --output ${estimate_dir}/camera.txt)
+  set_tests_properties(cli.estimate.rejects_unknown_camera PROPERTIES FIXTURES_REQUIRED estimate_fixture
+    PASS_REGULAR_EXPRESSION "liex-estimate: error: --camera: unknown preset 'no-such-camera'")
+  add_test(NAME cli.estimate.mouse
+    COMMAND liex-estimate --model ${estimate_dir}/model.liex --input ${estimate_dir}/input
+            --camera lie-x-mouse-primesense --output ${estimate_dir}/poses.txt --csv ${estimate_dir}/frames.csv
+            --threads 2 --seed 5)
+  add_test(NAME cli.estimate.mouse_one_thread
+    COMMAND liex-estimate --model ${estimate_dir}/model.liex --input ${estimate_dir}/input
+            --camera lie-x-mouse-primesense --output ${estimate_dir}/poses_1thread.txt --threads 1 --seed 5 --quiet)
+  add_test(NAME cli.estimate.mouse_intrinsics
+    COMMAND liex-estimate --model ${estimate_dir}/model.liex --input ${estimate_dir}/input --format depth16
+            --camera 570.3,570.3,319.5,239.5 --output ${estimate_dir}/poses_intrinsics.txt --quiet)
+  set_tests_properties(cli.estimate.mouse cli.estimate.mouse_one_thread cli.estimate.mouse_intrinsics PROPERTIES
+    FIXTURES_REQUIRED estimate_fixture FIXTURES_SETUP estimate_run
+    PASS_REGULAR_EXPRESSION "frames 4: 3 estimated, 1 no_object")
+  add_test(NAME cli.estimate.csv COMMAND ${CMAKE_COMMAND} -E cat ${estimate_dir}/frames.csv)
+  set_tests_properties(cli.estimate.csv PROPERTIES FIXTURES_REQUIRED estimate_run
+    PASS_REGULAR_EXPRESSION "^frame,file,predicted_error_mm,status\n0,frame_000\\.png,[0-9]+\\.[0-9]+,ok\n1,frame_001\\.png,[0-9]+\\.[0-9]+,ok\n2,frame_002\\.png,[0-9]+\\.[0-9]+,ok\n3,frame_003\\.png,nan,no_object\n$")
+  add_test(NAME cli.estimate.poses COMMAND ${CMAKE_COMMAND} -E cat ${estimate_dir}/poses.txt)
+  set_tests_properties(cli.estimate.poses PROPERTIES FIXTURES_REQUIRED estimate_run
+    PASS_REGULAR_EXPRESSION "# liex pose sequence: 4 frames, 5 joints.*\n[-0-9][^n]*\n[-0-9][^n]*\n[-0-9][^n]*\nnan nan nan nan nan nan nan nan nan nan nan nan nan nan nan\n$")
+  add_test(NAME cli.estimate.threads_independent
+    COMMAND ${CMAKE_COMMAND} -E compare_files ${estimate_dir}/poses.txt ${estimate_dir}/poses_1thread.txt)
+  set_tests_properties(cli.estimate.threads_independent PROPERTIES FIXTURES_REQUIRED estimate_run)
+endif()
+
+# The Lie-X tracker's no-allocation check replaces the global allocation functions, so it is a test
+# program of its own (tests/tracking_alloc/), outside the per-folder loop above.
+add_executable(liex_test_tracking_alloc ${CMAKE_CURRENT_SOURCE_DIR}/tracking_alloc/test_lie_x_tracker_alloc.cpp)
+target_include_directories(liex_test_tracking_alloc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(liex_test_tracking_alloc PRIVATE liex::liex liex_dev_flags GTest::gtest GTest::gtest_main)
+gtest_discover_tests(liex_test_tracking_alloc DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120)
+
+# Species pipelines: the mouse quick preset end to end (real S1/S2 → S3 when the data is present,
+# the pose sampler otherwise), its JSON, and argument errors. Release pass only (see scripts/test.sh).
+if(LIEX_BUILD_EXAMPLES)
+  set(species_dir ${CMAKE_CURRENT_BINARY_DIR}/cli/species)
+  add_test(NAME cli.species.mouse_quick
+    COMMAND liex-mouse --preset quick --quiet --threads 2 --out ${species_dir}/mouse --json ${species_dir}/mouse.json)
+  set_tests_properties(cli.species.mouse_quick PROPERTIES FIXTURES_SETUP species_mouse ENVIRONMENT LIEX_DATA_DIR=${LIEX_DATA_DIR}
+    PASS_REGULAR_EXPRESSION "RF baseline +[0-9.]+.*Lie-X w/o multiple initial poses +[0-9.]+.*Lie-X w/o learned metric +[0-9.]+.*Lie-X +[0-9.]+.*Spearman")
+  add_test(NAME cli.species.mouse_quick_json COMMAND ${CMAKE_COMMAND} -E cat ${species_dir}/mouse.json)
+  set_tests_properties(cli.species.mouse_quick_json PROPERTIES FIXTURES_REQUIRED species_mouse
+    PASS_REGULAR_EXPRESSION "\"species\": \"mouse\",\n  \"preset\": \"quick\",\n  \"n_train\": [0-9]+,\n  \"n_test\": [0-9]+,\n  \"methods\": {\n    \"rf\": {\n      \"mean_joint_error_mm\": [0-9.]+,\n      \"fps\": [0-9.]+")
+  add_test(NAME cli.species.rejects_unknown_preset COMMAND liex-mouse --preset fastest)
+  set_tests_properties(cli.species.rejects_unknown_preset PROPERTIES WILL_FAIL ON)
+  add_test(NAME cli.species.rejects_missing_test_file COMMAND liex-fish --preset quick --quiet --test /nonexistent/S9.txt)
+  set_tests_properties(cli.species.rejects_missing_test_file PROPERTIES WILL_FAIL ON)
+  add_test(NAME cli.species.rejects_bad_override COMMAND liex-hand --preset quick --set metric.trees=many)
+  set_tests_properties(cli.species.rejects_bad_override PROPERTIES WILL_FAIL ON)
 endif()

@@ -10,9 +10,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include <liex/estimation/serialize.hpp>
 #include <liex/pipeline/evaluation.hpp>
 #include <liex/pipeline/figures.hpp>
 #include <liex/pipeline/presets.hpp>
@@ -150,6 +152,19 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     lp::TrainingReport trep;
     auto estimator = lp::train_lie_x(model, train, c.training, c.estimator, &trep);
 
+    // The RF baseline on the same frames.
+    std::optional<liex::baseline::RFBaseline<M>> rf;
+    double rf_seconds = 0;
+    if (c.run_rf) {
+      auto rp = c.rf;
+      rp.threads = s.threads;
+      rp.seed = liex::mix_seed(s.seed ^ 0x5F0A1ull);
+      rp.quiet = s.quiet;
+      const auto t0 = std::chrono::steady_clock::now();
+      rf.emplace(liex::baseline::RFBaseline<M>::train(model, train.examples, rp));
+      rf_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+
     liex::JointErrorOptions eval;
     const std::uint64_t test_seed = liex::mix_seed(s.seed ^ 0x1E57ull);
     auto single = c.estimator;
@@ -160,17 +175,31 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     const auto r_average = lp::run_lie_x("liex_no_metric", estimator, average, test, test_seed, eval);
     lp::MetricAgreement agreement;
     const auto r_liex = lp::run_lie_x("liex", estimator, c.estimator, test, test_seed, eval, &agreement);
-    const std::vector<const lp::MethodResult*> methods{&r_single, &r_average, &r_liex};
-    const char* labels[] = {"Lie-X w/o multiple initial poses", "Lie-X w/o learned metric", "Lie-X"};
+    lp::MethodResult r_rf;
+    std::vector<const lp::MethodResult*> methods;
+    std::vector<std::string> labels;
+    if (rf) {
+      typename liex::baseline::RFBaseline<M>::Workspace rws;
+      r_rf = lp::run_method("rf", model, test, [&](const liex::TrainingExample<M>& ex, const typename M::Vector3&, auto& out) {
+        const auto res = rf->estimate(ex.view, rws);
+        out = res.positions;
+        return res.nodes_visited;
+      }, eval);
+      methods.push_back(&r_rf);
+      labels.push_back("RF baseline");
+    }
+    for (const auto* m : {&r_single, &r_average, &r_liex}) methods.push_back(m);
+    for (const char* l : {"Lie-X w/o multiple initial poses", "Lie-X w/o learned metric", "Lie-X"}) labels.push_back(l);
 
     std::printf("%s, preset %s: %d training frames, %d test frames (%s; %d + %d frames without an object skipped)\n",
                 name.c_str(), s.preset.c_str(), train.size(), test.size(), source.c_str(), train.skipped, test.skipped);
+    if (rf) std::printf("training: RF baseline %.1f s\n", rf_seconds);
     std::printf("training: cascade %.1f s (%d images × K = %d, C = %d), metric %.1f s (%d samples)\n", trep.cascade_seconds,
                 trep.cascade_images, c.training.initial_poses, c.training.cascade.rounds, trep.metric_seconds,
                 trep.metric_samples);
     std::printf("%-36s %14s %10s %14s\n", "method", "mean error mm", "fps (1 thr)", "nodes/frame");
     for (std::size_t i = 0; i < methods.size(); ++i)
-      std::printf("%-36s %14.3f %10.1f %14.0f\n", labels[i], methods[i]->errors.mean_joint_error_mm, methods[i]->fps,
+      std::printf("%-36s %14.3f %10.1f %14.0f\n", labels[i].c_str(), methods[i]->errors.mean_joint_error_mm, methods[i]->fps,
                   methods[i]->nodes_per_frame);
     std::printf("K_t = %d; learned metric vs true error of %d test candidates: Spearman %.3f (within frames %.3f); "
                 "best candidate in hindsight %.3f mm\n",
@@ -209,7 +238,7 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
                          {"metric_depth", c.training.metric_forest.tree.max_depth},
                          {"patch_mm", 2 * c.training.cascade.sampling.half_x},
                          {"seed", s.seed}};
-    doc["training_seconds"] = {{"cascade", trep.cascade_seconds}, {"metric", trep.metric_seconds}};
+    doc["training_seconds"] = {{"cascade", trep.cascade_seconds}, {"metric", trep.metric_seconds}, {"rf", rf_seconds}};
 
     if (!s.out.empty()) {
       const std::filesystem::path out = s.out;
@@ -239,10 +268,13 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
       estimator.estimate_view(test.examples[0].view, test.starts[0], rng, ws);
       lp::write_candidate_grid(out / "candidates_frame0", model, test.examples[0].view, test.examples[0].truth,
                                ws.candidates, ws.scores);
-      doc["outputs"] = {{"cdf", (out / "cdf.svg").string()},
+      liex::save_estimator(out / "model.liexmodel", estimator);
+      doc["outputs"] = {{"model", (out / "model.liexmodel").string()},
+                        {"cdf", (out / "cdf.svg").string()},
                         {"frame_errors", (out / "frame_errors.csv").string()},
                         {"candidates", (out / "candidates_frame0.svg").string()}};
-      std::printf("wrote %s (cdf.svg, frame_errors.csv, overlay_*.png, candidates_frame0.{png,svg,csv})\n", out.string().c_str());
+      std::printf("wrote %s (model.liexmodel, cdf.svg, frame_errors.csv, overlay_*.png, candidates_frame0.{png,svg,csv})\n",
+                  out.string().c_str());
     }
     doc["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     if (!s.json.empty()) {

@@ -18,3 +18,7 @@
 #include "liex/action/datasets/conversion.hpp"
 #include "liex/action/datasets/utkinect.hpp"
 #include "liex/action/datasets/florence3d.hpp"
+#include "liex/action/fish_motion.hpp"
+#include "liex/action/fish_actions.hpp"
+#include "liex/action/fish_recording.hpp"
+#include "liex/action/continuous.hpp"

@@ -53,4 +53,22 @@ TEST(InitialPoses, BasePlacementOption) {
   for (const auto& c : poses) EXPECT_LT((c.position(0) - start).norm(), 1e-9);  // the paper's literal form
 }
 
+TEST(InitialPoses, BothFacesTurnsOddCandidatesOver) {
+  const liex::MouseSkeleton model;
+  const Eigen::Vector3d start(0, 0, 850);
+  liex::InitialPoseOptions o;
+  o.both_faces = true;
+  liex::Rng rng(3);
+  std::vector<liex::PoseCandidate<liex::MouseSkeleton>> poses;
+  liex::initial_poses(model, start, 6, rng, poses, o);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    // Even candidates face the camera with the object's z axis (camera z = −1), odd ones are turned
+    // over about the body's long axis (+1); both keep the body in the image plane at the start.
+    EXPECT_NEAR(poses[i].frames[0].rotation()(2, 2), i % 2 == 0 ? -1.0 : 1.0, 1e-12) << i;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (int j = 0; j < model.num_joints(); ++j) centroid += poses[i].position(j);
+    EXPECT_LT((centroid / model.num_joints() - start).norm(), 1e-9);
+  }
+}
+
 }  // namespace

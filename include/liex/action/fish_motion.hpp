@@ -116,6 +116,9 @@ struct FishTrackingNoise {
 
 /// Adds tracking noise to every frame of `track` in place (see FishTrackingNoise).
 inline void apply_tracking_noise(PoseTrack<FishSkeleton>& track, const FishTrackingNoise& noise, Rng& rng) {
+  if (noise.position_mm == 0.0 && noise.heading_rad == 0.0 && noise.tilt_rad == 0.0 && noise.bend_rad == 0.0 &&
+      noise.scale == 0.0 && noise.glitch_rate == 0.0)
+    return;  // no noise: leave the track bit for bit as it is
   const FishSkeleton fish;
   int glitch_left = 0, glitch_kind = 0;
   double glitch_z = 0.0;

@@ -22,6 +22,9 @@ struct InitialPoseOptions {
   double scale_min = 0.9, scale_max = 1.1;  ///< relative to the model's scale
   bool stratified_angles = true;
   bool centre_skeleton = true;              ///< place the home centroid (not the base) at the start
+  /// Odd-numbered candidates are turned over (rotated by π about the home pose's long axis y), so
+  /// both faces of a flat object are tried — the hand shows the camera its palm or its back.
+  bool both_faces = false;
 };
 
 /// camera_R_object of the home pose seen from above: object z toward the camera (camera z away).
@@ -33,9 +36,10 @@ SO3<S> top_view_orientation() {
 /// The home pose of `model` with base orientation R = top_view·rot_z(α), scale s, and the start point.
 template <KinematicModel M>
 PoseCandidate<M> place_home_pose(const M& model, const typename M::Vector3& start, double alpha, double scale,
-                                 bool centre_skeleton) {
+                                 bool centre_skeleton, bool turned_over = false) {
   using S = typename M::Scalar;
-  const SO3<S> r = top_view_orientation<S>() * SO3<S>::rot_z(static_cast<S>(alpha));
+  SO3<S> r = top_view_orientation<S>() * SO3<S>::rot_z(static_cast<S>(alpha));
+  if (turned_over) r = r * SO3<S>::rot_y(static_cast<S>(std::numbers::pi));
   typename M::Vector3 centroid = M::Vector3::Zero();
   if (centre_skeleton) {
     PoseCandidate<M> home(model, zero_params(model), static_cast<S>(scale));
@@ -57,7 +61,7 @@ void initial_poses(const M& model, const typename M::Vector3& start, int k, Rng&
     const double u = uniform01(rng);
     const double alpha = o.stratified_angles ? -std::numbers::pi + (i + u) * two_pi / k : -std::numbers::pi + u * two_pi;
     const double s = static_cast<double>(model.scale()) * (o.scale_min + uniform01(rng) * (o.scale_max - o.scale_min));
-    out[static_cast<std::size_t>(i)] = place_home_pose(model, start, alpha, s, o.centre_skeleton);
+    out[static_cast<std::size_t>(i)] = place_home_pose(model, start, alpha, s, o.centre_skeleton, o.both_faces && i % 2 == 1);
   }
 }
 

@@ -91,8 +91,13 @@ class RandomFernRegressor {
     RandomFernRegressor r;
     r.dim_ = dim, r.ferns_ = ferns, r.depth_ = depth;
     const auto tests = static_cast<std::size_t>(ferns) * static_cast<std::size_t>(depth);
-    if (dim <= 0 || ferns <= 0 || depth < 1 || depth > 16 || features.size() != tests || thresholds.size() != tests ||
-        leaves.size() != (static_cast<std::size_t>(ferns) << depth) * static_cast<std::size_t>(dim))
+    // Leaf count (ferns · 2^depth · dim) computed without wrapping: a crafted file must not make a
+    // huge shape look like a small one.
+    const bool shape_ok = dim > 0 && ferns > 0 && depth >= 1 && depth <= 16;
+    const std::size_t cells = shape_ok ? static_cast<std::size_t>(ferns) << depth : 0;
+    const bool leaves_ok = shape_ok && static_cast<std::size_t>(dim) <= leaves.size() / cells &&
+                           leaves.size() == cells * static_cast<std::size_t>(dim);
+    if (!leaves_ok || features.size() != tests || thresholds.size() != tests)
       throw std::runtime_error("ferns: array sizes do not match the fern shape");
     r.features_ = std::move(features);
     r.thresholds_ = std::move(thresholds);

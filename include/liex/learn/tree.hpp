@@ -96,7 +96,7 @@ class FlatForest {
       if (r < 0 || r >= n_nodes) throw std::runtime_error("forest: root index " + std::to_string(r) + " out of range");
     for (std::int64_t i = 0; i < n_nodes; ++i) {
       const auto& n = nodes[static_cast<std::size_t>(i)];
-      if (n.child >= 0 ? (n.child <= i || n.child + 1 >= n_nodes)
+      if (n.child >= 0 ? (n.child <= i || std::int64_t{n.child} + 1 >= n_nodes)
                        : (n.leaf() >= n_leaves))
         throw std::runtime_error("forest: node " + std::to_string(i) + " has an invalid child/leaf index");
     }

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "liex/baseline/rf_baseline.hpp"
 #include "liex/pipeline/train.hpp"
 #include "liex/render/body_model.hpp"
 #include "liex/render/setups.hpp"
@@ -49,6 +50,8 @@ struct PipelineConfig {
   ObjectViewOptions view;
   LieXTrainingOptions training;
   EstimatorOptions estimator;  ///< K_t and the candidate selection at test time
+  baseline::RFBaselineParams rf;  ///< the RF baseline (F1 7 trees, F2 12 trees, depth 20 except in quick)
+  bool run_rf = true;
 };
 
 namespace preset_detail {
@@ -91,6 +94,15 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
   t.cascade.rounds = 3;
   c.estimator.candidates = quick ? 10 : 40;
 
+  // RF baseline: the paper's forest sizes (standard, paper); small forests in quick. Candidate
+  // features per node 100 / 300 / 2000 (Shotton et al. used 2000).
+  for (auto* f : {&c.rf.f1, &c.rf.f2}) {
+    f->tree.max_depth = quick ? 14 : 20;
+    f->tree.candidate_features = quick ? 60 : paper ? 2000 : 300;
+  }
+  c.rf.f1.trees = quick ? 3 : 7;
+  c.rf.f2.trees = quick ? 4 : 12;
+
   switch (species) {
     case render::Species::mouse: {
       c.data.train_files = {"bii/mouse/S1.txt", "bii/mouse/S2.txt"};
@@ -129,9 +141,10 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
 
 
 /// Overrides one parameter of `c` from "key=value" (the --set option of the species programs).
-/// Keys: K, K_t, C, patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations, train.stride, test.stride,
+/// Keys: K, K_t, C, both_faces (0/1), patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations, train.stride, test.stride,
 /// train.frames, test.frames, and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
-/// with leaf = mean | mode, and {cascade,metric}.surface (share of surface-relative tests).
+/// with leaf = mean | mode, {cascade,metric}.surface (share of surface-relative tests), rf (0/1:
+/// run the RF baseline) and rf.{f1,f2}.{trees,depth,features}.
 inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set '" + assignment + "': expected key=value");
@@ -160,6 +173,7 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
     t.metric.sampling.half_x = t.metric.sampling.half_y = static_cast<float>(number()) / 2;
   else if (key == "cascade.patch")
     t.cascade.sampling.half_x = t.cascade.sampling.half_y = static_cast<float>(number()) / 2;
+  else if (key == "both_faces") t.initial.both_faces = integer() != 0;
   else if (key == "folds") t.metric_folds = integer();
   else if (key == "holdout") t.metric_holdout = number();
   else if (key == "outputs") t.metric_outputs_per_image = integer();
@@ -168,7 +182,15 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   else if (key == "test.stride") c.data.test_stride = integer();
   else if (key == "train.frames") c.data.train_frames = integer();
   else if (key == "test.frames") c.data.test_frames = integer();
-  else if (key.starts_with("cascade.") || key.starts_with("metric.")) {
+  else if (key == "rf") c.run_rf = integer() != 0;
+  else if (key.starts_with("rf.f1.") || key.starts_with("rf.f2.")) {
+    learn::ForestParams& f = key.starts_with("rf.f1.") ? c.rf.f1 : c.rf.f2;
+    const std::string field = key.substr(6);
+    if (field == "trees") f.trees = integer();
+    else if (field == "depth") f.tree.max_depth = integer();
+    else if (field == "features") f.tree.candidate_features = integer();
+    else throw std::invalid_argument("--set: unknown RF parameter '" + key + "'");
+  } else if (key.starts_with("cascade.") || key.starts_with("metric.")) {
     learn::ForestParams& f = key.starts_with("cascade.") ? t.cascade_forest : t.metric_forest;
     const std::string field = key.substr(key.find('.') + 1);
     if (field == "trees") f.trees = integer();

@@ -20,6 +20,7 @@
 namespace liex {
 
 struct FishTopology {
+  static constexpr std::string_view skeleton_name = "fish";
   static constexpr int num_joints = 21;
   static constexpr int num_dofs = 25;
   static constexpr double bone_length_mm = 1.5;

@@ -35,6 +35,7 @@
 namespace liex {
 
 struct HandTopology {
+  static constexpr std::string_view skeleton_name = "hand";
   static constexpr int num_joints = 23;
   static constexpr int num_dofs = 26;
   static constexpr std::array<int, num_joints> parents{-1, 0, 0,            //

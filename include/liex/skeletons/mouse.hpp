@@ -19,6 +19,7 @@
 namespace liex {
 
 struct MouseTopology {
+  static constexpr std::string_view skeleton_name = "mouse";
   static constexpr int num_joints = 5;
   static constexpr int num_dofs = 12;
   static constexpr std::array<int, num_joints> parents{-1, 0, 1, 2, 3};

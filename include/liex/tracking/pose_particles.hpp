@@ -1,0 +1,192 @@
+// The particle model of the Lie-X tracker (paper Algorithm 3): a particle is a full articulated pose;
+// these are the Transition, Likelihood and Estimator plug-ins of the generic ParticleFilter.
+//
+//   * PoseParticleTransition — (2) propagate: the base joint takes one step of the left-invariant
+//     Brownian motion on SE(3), g ← g·exp(√δ ξ), ξ ~ N(0, C) (Eq. brownianMotionGeodesic at τ = δ),
+//     optionally the scale a log-normal step; the remaining joints are then obtained by the trained
+//     cascade's stages for those joints (Eq. OneStepUpdate, "the same inference machinery as in
+//     pose estimation"). By default the non-base joints restart from the home pose, exactly as the
+//     cascade sees them in estimation after its base stages (JointStart::home); JointStart::particle
+//     keeps the particle's previous joint angles as the cascade's start. Last, the learned metric
+//     R_m scores the propagated pose: m = predicted mean joint error (mm), stored in the particle.
+//   * MetricLikelihood — (3) measure: log π = −m²/(2σ²) (Eq. pi_evaluate; the shared factor
+//     1/(√(2π)σ) is dropped, the filter normalises, Eq. pi_normalize).
+//   * PoseParticleEstimator — (4) estimate, Eq. tracking_finalPose done on the group: the weighted
+//     Karcher mean of the base SE(3) transforms, the weighted mean of the 3D joint positions, the
+//     weighted mean of the non-base joint parameters (angles of 1–2 DoF joints, a vector space),
+//     and the weighted geometric mean of the scale. The mean pose (mean base + mean joint
+//     parameters + mean scale) is written into the filter's estimate; the mean joint positions,
+//     the best particle and its error are kept in the estimator.
+//
+// All per-particle work is allocation-free for compile-time skeletons (the metric's anchor scratch
+// is a stack array); runtime skeletons use one thread_local scratch vector per thread.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "liex/estimation/metric.hpp"
+#include "liex/lie/brownian.hpp"
+#include "liex/lie/mean.hpp"
+
+namespace liex::tracking {
+
+/// One particle s_t^(i): a pose candidate (parameters, scale, joint frames) and its predicted error.
+template <KinematicModel M>
+struct PoseParticle {
+  PoseCandidate<M> pose;
+  float error_mm = std::numeric_limits<float>::quiet_NaN();  ///< m = R_m's prediction, set by propagate
+};
+
+/// Where the cascade's non-base stages start from in propagate.
+enum class JointStart {
+  home,      ///< non-base joints reset to the home pose (the paper's "same inference machinery")
+  particle,  ///< the particle's previous joint parameters
+};
+
+namespace pose_particles_detail {
+
+/// Scratch of num_joints feature anchors for the metric: on the stack for compile-time skeletons.
+template <KinematicModel M>
+struct AnchorScratch {
+  std::array<FeatureAnchor, static_cast<std::size_t>(M::compile_time_joints >= 0 ? M::compile_time_joints : 1)> a;
+  explicit AnchorScratch(const M&) {}
+  FeatureAnchor* data() { return a.data(); }
+};
+
+template <KinematicModel M>
+  requires(M::compile_time_joints < 0)
+struct AnchorScratch<M> {
+  FeatureAnchor* p;
+  explicit AnchorScratch(const M& model) {
+    thread_local std::vector<FeatureAnchor> buffer;
+    if (buffer.size() < static_cast<std::size_t>(model.num_joints()))
+      buffer.resize(static_cast<std::size_t>(model.num_joints()));
+    p = buffer.data();
+  }
+  FeatureAnchor* data() { return p; }
+};
+
+}  // namespace pose_particles_detail
+
+/// Runs the cascade's stages on `c`: all of them (as Cascade::apply) or only the non-base ones.
+template <KinematicModel M, class Learner>
+void apply_cascade_stages(const M& model, const Cascade<M, Learner>& cascade, const DepthView& view,
+                          PoseCandidate<M>& c, bool include_base) {
+  float r[6];
+  for (const auto& s : cascade.stages()) {
+    if (s.joint == 0 && !include_base) continue;
+    if (s.round == 1) c.refresh(model, s.joint);
+    const FeatureAnchor a = c.anchor(s.joint);
+    s.model.predict(PoseFeatureEvaluator{&view, &a}, r);
+    apply_joint_update(model, c, s.joint, r);
+  }
+  c.refresh_all(model);
+}
+
+/// Sets every non-base joint parameter to zero (the home pose of the limbs).
+template <KinematicModel M>
+void reset_non_base_joints(const M& model, typename M::Params& params) {
+  for (int j = 1; j < model.num_joints(); ++j)
+    for (int k = 0; k < model.dof(j).count(); ++k) params(model.dof_start(j) + k) = 0;
+}
+
+/// (2) propagate + R_m scoring. Callable concurrently (all members are read-only).
+template <KinematicModel M, class CascadeLearner, class MetricLearner>
+struct PoseParticleTransition {
+  using S = typename M::Scalar;
+  const M* model = nullptr;
+  const Cascade<M, CascadeLearner>* cascade = nullptr;
+  const LearnedMetric<M, MetricLearner>* metric = nullptr;
+  const DepthView* view = nullptr;
+  const BrownianMotionSE3<S>* motion = nullptr;
+  double scale_sigma = 0.0;     ///< σ of the log-scale step per frame (0: the scale is kept)
+  bool cascade_base = false;    ///< also re-run the cascade's base stages after the Brownian step
+  JointStart joint_start = JointStart::home;
+
+  void propagate(const PoseParticle<M>& in, PoseParticle<M>& out, Rng& rng) const {
+    out.pose.params = in.pose.params;
+    out.pose.scale = in.pose.scale;
+    // Fixed draw order per particle: 6 normals for ξ, then one for the scale.
+    const SE3<S> g = motion->step(base_transform(*model, in.pose.params), rng);
+    const double z = standard_normal<double>(rng);
+    if (joint_start == JointStart::home) reset_non_base_joints(*model, out.pose.params);
+    set_base_transform(*model, out.pose.params, g);
+    if (scale_sigma > 0.0) out.pose.scale = in.pose.scale * static_cast<S>(std::exp(scale_sigma * z));
+    out.pose.refresh_all(*model);
+    apply_cascade_stages(*model, *cascade, *view, out.pose, cascade_base);
+    pose_particles_detail::AnchorScratch<M> anchors(*model);
+    out.error_mm = metric->predict(*model, *view, out.pose, anchors.data());
+  }
+};
+
+/// (3) measure: log π = −m²/(2σ²); a NaN prediction makes the particle impossible.
+template <KinematicModel M>
+struct MetricLikelihood {
+  double sigma_mm = 5.0;
+  double log_likelihood(const PoseParticle<M>& p) const {
+    const double m = static_cast<double>(p.error_mm);
+    return -(m * m) / (2.0 * sigma_mm * sigma_mm);
+  }
+};
+
+/// (4) estimate: group mean of the base, 3D mean of the joints (see the file comment).
+template <KinematicModel M>
+class PoseParticleEstimator {
+ public:
+  using S = typename M::Scalar;
+  using Vector3 = typename M::Vector3;
+
+  PoseParticleEstimator() = default;
+  explicit PoseParticleEstimator(const M& model, MeanOptions mean = {.max_iterations = 50, .tolerance = 1e-10})
+      : model_(&model), mean_options_(mean), positions_(make_joint_array<Vector3>(model, Vector3::Zero())) {}
+
+  void prepare(std::size_t n) { bases_.resize(n); }
+
+  void estimate(std::span<const PoseParticle<M>> particles, std::span<const double> weights, PoseParticle<M>& out) {
+    const M& model = *model_;
+    if (bases_.size() != particles.size()) bases_.resize(particles.size());
+    for (std::size_t i = 0; i < particles.size(); ++i) bases_[i] = particles[i].pose.frames[0];
+    mean_base_ = karcher_mean<SE3<S>>(std::span<const SE3<S>>(bases_), weights, mean_options_);
+    for (auto& p : positions_) p.setZero();
+    out.pose.params = particles[0].pose.params;
+    out.pose.params.setZero();
+    double log_scale = 0.0;
+    best_ = 0;
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+      const double w = weights[i];
+      if (w > weights[best_]) best_ = i;
+      if (!(w > 0.0)) continue;
+      const auto& c = particles[i].pose;
+      for (int j = 0; j < model.num_joints(); ++j) positions_[static_cast<std::size_t>(j)] += static_cast<S>(w) * c.position(j);
+      out.pose.params += static_cast<S>(w) * c.params;
+      log_scale += w * std::log(static_cast<double>(c.scale));
+    }
+    set_base_transform(model, out.pose.params, mean_base_);
+    out.pose.scale = static_cast<S>(std::exp(log_scale));
+    if (out.pose.frames.size() != particles[0].pose.frames.size()) out.pose.frames = particles[0].pose.frames;
+    out.pose.refresh_all(model);
+    out.error_mm = std::numeric_limits<float>::quiet_NaN();  // scored by the tracker if wanted
+  }
+
+  /// The weighted Karcher mean of the particles' base transforms.
+  const SE3<S>& mean_base() const { return mean_base_; }
+  /// Σᵢ πᵢ pᵢⱼ for every joint j (camera frame, mm).
+  const JointArray<M, Vector3>& mean_positions() const { return positions_; }
+  /// The particle of largest weight (lowest predicted error); ties go to the lowest index.
+  std::size_t best() const { return best_; }
+
+ private:
+  const M* model_ = nullptr;
+  MeanOptions mean_options_;
+  std::vector<SE3<S>> bases_;
+  SE3<S> mean_base_;
+  JointArray<M, Vector3> positions_{};
+  std::size_t best_ = 0;
+};
+
+}  // namespace liex::tracking

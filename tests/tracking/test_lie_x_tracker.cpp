@@ -1,0 +1,275 @@
+// The Lie-X tracker (Algorithm 3) on a tiny trained mouse model and rendered mouse trajectories:
+// determinism, thread-count independence, tracking vs per-frame estimation, re-initialisation on a
+// jump, the group-mean estimate; and the offline Savitzky–Golay smoother.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <liex/tracking/lie_x_tracker.hpp>
+#include <liex/tracking/smoothing.hpp>
+
+#include "tracking/tracker_fixture.hpp"
+
+namespace {
+
+using liex::tracking::LieXTracker;
+using liex::tracking::TrackerOptions;
+using liex_test::TrackForest;
+using liex_test::TrackModel;
+using Tracker = LieXTracker<TrackModel, TrackForest, TrackForest>;
+
+struct Fixture {
+  liex_test::TrackEstimator estimator;
+  liex_test::RenderedTrack walk;
+};
+
+const Fixture& fixture() {
+  static const Fixture f{liex_test::train_tiny_mouse_estimator(), liex_test::render_walk(30, 21)};
+  return f;
+}
+
+struct TrackRun {
+  std::vector<liex::JointArray<TrackModel, Eigen::Vector3d>> positions;
+  std::vector<float> predicted;
+  std::vector<long> initialised;  // frames that (re-)initialised
+  double mean_error = 0;
+  int reinitialisations = 0;
+};
+
+TrackRun run(const liex_test::RenderedTrack& seq, const TrackerOptions& o) {
+  Tracker tracker(fixture().estimator, o);
+  TrackRun r;
+  for (std::size_t f = 0; f < seq.depth.size(); ++f) {
+    const auto& out = tracker.track(seq.depth[f], seq.camera);
+    r.positions.push_back(out.positions);
+    r.predicted.push_back(out.predicted_error_mm);
+    if (out.initialised) r.initialised.push_back(out.frame);
+    r.mean_error += liex_test::mean_joint_error(out.positions, seq.truth[f]);
+  }
+  r.mean_error /= static_cast<double>(seq.depth.size());
+  r.reinitialisations = tracker.reinitialisations();
+  return r;
+}
+
+double per_frame_error(const liex_test::RenderedTrack& seq) {
+  const auto& est = fixture().estimator;
+  liex::EstimatorWorkspace<TrackModel> ws;
+  liex::Rng rng(5);
+  double err = 0;
+  for (std::size_t f = 0; f < seq.depth.size(); ++f)
+    err += liex_test::mean_joint_error(est.estimate(seq.depth[f], seq.camera, rng, ws).positions, seq.truth[f]);
+  return err / static_cast<double>(seq.depth.size());
+}
+
+bool same_track(const TrackRun& a, const TrackRun& b) {
+  if (a.positions.size() != b.positions.size()) return false;
+  for (std::size_t f = 0; f < a.positions.size(); ++f) {
+    if (a.predicted[f] != b.predicted[f]) return false;
+    for (std::size_t j = 0; j < a.positions[f].size(); ++j)
+      if (a.positions[f][j] != b.positions[f][j]) return false;
+  }
+  return a.initialised == b.initialised;
+}
+
+TEST(LieXTracker, SameSeedGivesTheSameTrack) {
+  TrackerOptions o;
+  o.seed = 7;
+  const TrackRun a = run(fixture().walk, o), b = run(fixture().walk, o);
+  EXPECT_TRUE(same_track(a, b));
+  o.seed = 8;
+  EXPECT_FALSE(same_track(a, run(fixture().walk, o)));
+}
+
+TEST(LieXTracker, ThreadCountDoesNotChangeTheTrack) {
+  TrackerOptions o;
+  o.seed = 3;
+  o.threads = 1;
+  const TrackRun one = run(fixture().walk, o);
+  o.threads = 2;
+  const TrackRun two = run(fixture().walk, o);
+  EXPECT_TRUE(same_track(one, two));
+}
+
+TEST(LieXTracker, TrackingBeatsPerFrameEstimation) {
+  const double estimation = per_frame_error(fixture().walk);
+  TrackerOptions o;
+  o.seed = 1;
+  const TrackRun tracked = run(fixture().walk, o);
+  o.joint_start = liex::tracking::JointStart::particle;
+  const TrackRun from_particle = run(fixture().walk, o);
+  o.joint_start = liex::tracking::JointStart::home;
+  o.init_from_candidates = false;
+  const TrackRun single = run(fixture().walk, o);
+  std::printf("mouse walk (30 frames): per-frame estimation %.2f mm, tracking %.2f mm (%d re-initialisations); "
+              "joints from the particle: %.2f mm (%d); initialised around the estimate only: %.2f mm (%d)\n",
+              estimation, tracked.mean_error, tracked.reinitialisations, from_particle.mean_error,
+              from_particle.reinitialisations, single.mean_error, single.reinitialisations);
+  EXPECT_LE(tracked.mean_error, estimation);
+  ASSERT_FALSE(tracked.initialised.empty());
+  EXPECT_EQ(tracked.initialised.front(), 0);
+}
+
+TEST(LieXTracker, ReinitialisesWhenTheObjectJumps) {
+  constexpr int kJump = 10;
+  const auto seq = liex_test::render_walk(20, 33, kJump);
+  TrackerOptions o;
+  o.seed = 2;
+  const TrackRun r = run(seq, o);
+  {
+    auto o1 = o;
+    o1.init_from_candidates = false;
+    const TrackRun r1 = run(seq, o1);
+    double e1 = 0;
+    for (int f = kJump + o.lost_frames; f < 20; ++f) e1 += liex_test::mean_joint_error(r1.positions[f], seq.truth[f]);
+    std::printf("initialised around the estimate only: after the jump %.1f mm\n", e1 / (20 - kJump - o.lost_frames));
+  }
+  std::printf("jump at frame %d: initialised at", kJump);
+  for (long f : r.initialised) std::printf(" %ld", f);
+  std::printf("; error before %.1f mm, at the jump %.1f mm\n",
+              liex_test::mean_joint_error(r.positions[kJump - 1], seq.truth[kJump - 1]),
+              liex_test::mean_joint_error(r.positions[kJump], seq.truth[kJump]));
+  bool reinitialised_after_jump = false;
+  for (long f : r.initialised)
+    if (f >= kJump && f < kJump + o.lost_frames) reinitialised_after_jump = true;
+  EXPECT_TRUE(reinitialised_after_jump);
+  EXPECT_GE(r.reinitialisations, 1);
+  // Recovered: after the re-initialisation the track is as good as per-frame estimation on the new
+  // segment (which is where the re-initialisation starts from), not stuck at the old place.
+  const auto& est = fixture().estimator;
+  liex::EstimatorWorkspace<TrackModel> ws;
+  liex::Rng rng(5);
+  double after = 0, estimated = 0;
+  for (int f = kJump + o.lost_frames; f < 20; ++f) {
+    const double e = liex_test::mean_joint_error(r.positions[f], seq.truth[f]);
+    const double pe = liex_test::mean_joint_error(est.estimate(seq.depth[f], seq.camera, rng, ws).positions, seq.truth[f]);
+    std::printf("  frame %d: tracking %.1f mm, per-frame estimation %.1f mm\n", f, e, pe);
+    after += e;
+    estimated += pe;
+  }
+  after /= 20 - kJump - o.lost_frames;
+  estimated /= 20 - kJump - o.lost_frames;
+  std::printf("after the re-initialisation: tracking %.2f mm, per-frame estimation %.2f mm\n", after, estimated);
+  EXPECT_LT(after, 50.0);  // the old place is > 120 mm away
+  EXPECT_LE(after, 1.25 * estimated);
+}
+
+TEST(LieXTracker, EstimateIsTheWeightedMeanOfTheParticles) {
+  TrackerOptions o;
+  o.particles = 50;
+  Tracker tracker(fixture().estimator, o);
+  const auto& seq = fixture().walk;
+  for (int f = 0; f < 4; ++f) tracker.track(seq.depth[f], seq.camera);
+  const auto& out = tracker.last();
+  const auto& pf = tracker.filter();
+  EXPECT_FALSE(out.initialised);
+  EXPECT_GT(out.ess, 0.0);
+  EXPECT_LE(out.ess, 50.0 + 1e-9);
+  double wsum = 0;
+  for (int j = 0; j < 5; ++j) {
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < pf.size(); ++i) m += pf.weights()[i] * pf.particles()[i].pose.position(j);
+    EXPECT_LT((m - out.positions[static_cast<std::size_t>(j)]).norm(), 1e-9);
+  }
+  // The base is the weighted Karcher mean: the weighted tangent residuals vanish at it.
+  liex::Twist<double> residual = liex::Twist<double>::Zero();
+  for (std::size_t i = 0; i < pf.size(); ++i) {
+    wsum += pf.weights()[i];
+    residual += pf.weights()[i] * (out.base.inverse() * pf.particles()[i].pose.frames[0]).log();
+  }
+  EXPECT_NEAR(wsum, 1.0, 1e-12);
+  EXPECT_LT(residual.norm(), 1e-8);
+  // The best particle is the one of lowest predicted error.
+  float lowest = 1e30f;
+  for (const auto& p : pf.particles()) lowest = std::min(lowest, p.error_mm);
+  EXPECT_EQ(out.best_error_mm, lowest);
+}
+
+TEST(LieXTracker, RejectsInvalidOptions) {
+  const auto& est = fixture().estimator;
+  const auto throws_naming = [&](TrackerOptions o, const char* what) {
+    try {
+      Tracker t(est, o);
+      ADD_FAILURE() << "accepted " << what;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  TrackerOptions o;
+  o.particles = 0;
+  throws_naming(o, "particles");
+  o = {};
+  o.weight_sigma_mm = 0;
+  throws_naming(o, "weight_sigma_mm");
+  o = {};
+  o.translation_sigma_mm.x() = -1;
+  throws_naming(o, "sigmas");
+  o = {};
+  o.step = 0;
+  throws_naming(o, "step");
+}
+
+// --- Savitzky–Golay smoothing ----------------------------------------------------------------
+
+TEST(Smoothing, KeepsPolynomialsOfTheOrder) {
+  std::vector<Eigen::Vector3d> track;
+  for (int f = 0; f < 20; ++f)
+    for (int j = 0; j < 2; ++j) {
+      const double t = f;
+      track.emplace_back(1.0 + 2.0 * t - 0.1 * t * t, -3.0 * t + j, 0.5 * t * t);
+    }
+  const auto out = liex::tracking::savitzky_golay(std::span<const Eigen::Vector3d>(track), 2, {.half_window = 3, .order = 2});
+  ASSERT_EQ(out.size(), track.size());
+  for (std::size_t i = 0; i < track.size(); ++i) EXPECT_LT((out[i] - track[i]).norm(), 1e-8) << i;
+}
+
+TEST(Smoothing, ReducesJitterOfANoisyTrack) {
+  liex::Rng rng(9);
+  constexpr int kFrames = 120;
+  std::vector<Eigen::Vector3d> truth, noisy;
+  for (int f = 0; f < kFrames; ++f) {
+    const Eigen::Vector3d p(40.0 * std::sin(0.05 * f), 30.0 * std::cos(0.03 * f), 850.0 + 5.0 * std::sin(0.1 * f));
+    truth.push_back(p);
+    noisy.push_back(p + 3.0 * Eigen::Vector3d(liex::standard_normal(rng), liex::standard_normal(rng),
+                                              liex::standard_normal(rng)));
+  }
+  const auto smooth = liex::tracking::savitzky_golay(std::span<const Eigen::Vector3d>(noisy), 1, {.half_window = 4, .order = 2});
+  const auto error = [&](const std::vector<Eigen::Vector3d>& x) {
+    double s = 0;
+    for (int f = 0; f < kFrames; ++f) s += (x[f] - truth[f]).norm();
+    return s / kFrames;
+  };
+  const auto jitter = [&](const std::vector<Eigen::Vector3d>& x) {  // mean |second difference|
+    double s = 0;
+    for (int f = 1; f + 1 < kFrames; ++f) s += (x[f + 1] - 2.0 * x[f] + x[f - 1]).norm();
+    return s / (kFrames - 2);
+  };
+  std::printf("smoothing: error %.2f -> %.2f mm, jitter %.2f -> %.2f mm\n", error(noisy), error(smooth), jitter(noisy),
+              jitter(smooth));
+  EXPECT_LT(error(smooth), 0.75 * error(noisy));
+  EXPECT_LT(jitter(smooth), 0.3 * jitter(noisy));
+}
+
+TEST(Smoothing, DoesNotSmoothAcrossSegments) {
+  std::vector<Eigen::Vector3d> track;
+  for (int f = 0; f < 10; ++f) track.emplace_back(f < 5 ? 0.0 : 100.0, 0.0, 0.0);  // a jump at frame 5
+  const std::vector<long> starts{5};
+  const auto out = liex::tracking::savitzky_golay(std::span<const Eigen::Vector3d>(track), 1, {.half_window = 3, .order = 1},
+                                                  std::span<const long>(starts));
+  for (int f = 0; f < 10; ++f) EXPECT_NEAR(out[f].x(), track[f].x(), 1e-9) << f;
+  const auto blurred = liex::tracking::savitzky_golay(std::span<const Eigen::Vector3d>(track), 1, {.half_window = 3, .order = 1});
+  EXPECT_GT(std::abs(blurred[4].x()), 10.0);
+}
+
+TEST(Smoothing, RejectsBadInput) {
+  const std::vector<Eigen::Vector3d> track(7, Eigen::Vector3d::Zero());
+  EXPECT_THROW(liex::tracking::savitzky_golay(std::span<const Eigen::Vector3d>(track), 2, {}), std::invalid_argument);
+  EXPECT_THROW(liex::tracking::savitzky_golay(std::span<const Eigen::Vector3d>(track), 1, {.half_window = -1}),
+               std::invalid_argument);
+  const std::vector<long> starts{9};
+  EXPECT_THROW(liex::tracking::savitzky_golay(std::span<const Eigen::Vector3d>(track), 1, {}, std::span<const long>(starts)),
+               std::invalid_argument);
+}
+
+}  // namespace
