@@ -28,6 +28,8 @@ struct TrackSettings {
   int particles = 200;
   int smooth_half_window = 3;
   int track_threads = 1;
+  bool cascade_base = false;
+  double loss_threshold_mm = 20.0;
 };
 
 template <liex::KinematicModel M>
@@ -84,6 +86,8 @@ int run(const M& model, liex::render::Species species, const TrackSettings& st) 
   liex::tracking::TrackerOptions to;
   to.particles = st.particles;
   to.threads = st.track_threads;
+  to.cascade_base = st.cascade_base;
+  to.loss_threshold_mm = st.loss_threshold_mm;
   to.seed = liex::mix_seed(s.seed ^ 0x77ACull);
   liex::tracking::LieXTracker<M, Forest, Forest> tracker(estimator, to);
   liex::PoseSequence tracked = liex::PoseSequence::zeros(test.size(), model.num_joints());
@@ -137,6 +141,7 @@ int run(const M& model, liex::render::Species species, const TrackSettings& st) 
   doc["tracking_threads"] = st.track_threads;
   doc["estimation_fps"] = per_frame.fps;
   doc["particles"] = st.particles;
+  doc["cascade_base"] = st.cascade_base;
   doc["model"] = st.model.empty() ? "trained (preset " + s.preset + ")" : st.model;
   if (!s.out.empty()) {
     const std::filesystem::path out = s.out;
@@ -178,6 +183,9 @@ int main(int argc, char** argv) {
   app.add_option("--particles", st.particles, "K_r");
   app.add_option("--smooth", st.smooth_half_window, "Savitzky–Golay half window of the smoothed track (0 = off)");
   app.add_option("--track-threads", st.track_threads, "threads scoring the particles");
+  app.add_flag("--cascade-base", st.cascade_base,
+               "also run the cascade's base stages on every particle (the paper moves the base by Brownian motion only)");
+  app.add_option("--loss-threshold", st.loss_threshold_mm, "best particle's predicted error (mm) above which a frame is lost");
   CLI11_PARSE(app, argc, argv);
   return liex_cli::guarded_main("liex-track", [&] {
     if (st.species == "fish") return run(liex::FishSkeleton{}, liex::render::Species::fish, st);
