@@ -52,5 +52,5 @@ if [[ -f "$data/bii/mouse/S3.txt" ]]; then
 fi
 echo "== liex demo: fish action recognition on the synthetic fish action set =="
 "$bin/liex-actions" --fish-synthetic --features both --quiet --json "$out/fish-actions.json" --out "$out/fish-actions" \
-  | grep -E "accuracy|sequences" | head -6
+  | grep -E "^(sequences|== )"
 echo "liex demo: done; everything is in $out/"
