@@ -30,6 +30,7 @@ struct TrackSettings {
   int track_threads = 1;
   bool cascade_base = false;
   double loss_threshold_mm = 20.0;
+  liex::tracking::TrackerOptions tracker;  ///< the σ's, mode radius and initialisation below
 };
 
 template <liex::KinematicModel M>
@@ -83,7 +84,7 @@ int run(const M& model, liex::render::Species species, const TrackSettings& st) 
   const std::uint64_t test_seed = liex::mix_seed(s.seed ^ 0x1E57ull);
   const auto per_frame = lp::run_lie_x("estimation", estimator, eo, test, test_seed, eval);
 
-  liex::tracking::TrackerOptions to;
+  liex::tracking::TrackerOptions to = st.tracker;
   to.particles = st.particles;
   to.threads = st.track_threads;
   to.cascade_base = st.cascade_base;
@@ -142,6 +143,17 @@ int run(const M& model, liex::render::Species species, const TrackSettings& st) 
   doc["estimation_fps"] = per_frame.fps;
   doc["particles"] = st.particles;
   doc["cascade_base"] = st.cascade_base;
+  doc["tracker"] = {{"rotation_sigma_rad", {to.rotation_sigma_rad.x(), to.rotation_sigma_rad.y(), to.rotation_sigma_rad.z()}},
+                    {"translation_sigma_mm", {to.translation_sigma_mm.x(), to.translation_sigma_mm.y(), to.translation_sigma_mm.z()}},
+                    {"weight_sigma_mm", to.weight_sigma_mm},
+                    {"scale_sigma", to.scale_sigma},
+                    {"mode_radius_mm", to.mode_radius_mm},
+                    {"check_every", to.check_every},
+                    {"check_margin_mm", to.check_margin_mm},
+                    {"proposal_share", to.proposal_share},
+                    {"proposal_candidates", to.proposal_candidates},
+                    {"lost_frames", to.lost_frames},
+                    {"init_from_candidates", to.init_from_candidates}};
   doc["model"] = st.model.empty() ? "trained (preset " + s.preset + ")" : st.model;
   if (!s.out.empty()) {
     const std::filesystem::path out = s.out;
@@ -186,7 +198,29 @@ int main(int argc, char** argv) {
   app.add_flag("--cascade-base", st.cascade_base,
                "also run the cascade's base stages on every particle (the paper moves the base by Brownian motion only)");
   app.add_option("--loss-threshold", st.loss_threshold_mm, "best particle's predicted error (mm) above which a frame is lost");
+  auto& to = st.tracker;
+  std::vector<double> rot{to.rotation_sigma_rad.x(), to.rotation_sigma_rad.y(), to.rotation_sigma_rad.z()};
+  std::vector<double> trans{to.translation_sigma_mm.x(), to.translation_sigma_mm.y(), to.translation_sigma_mm.z()};
+  app.add_option("--rotation-sigma", rot, "per-frame Brownian σ of the base rotation about its x y z (rad)")->expected(3);
+  app.add_option("--translation-sigma", trans, "per-frame Brownian σ of the base translation along its x y z (mm)")->expected(3);
+  app.add_option("--weight-sigma", to.weight_sigma_mm, "σ of the particle weight π ∝ exp(−m²/2σ²) (mm)");
+  app.add_option("--scale-sigma", to.scale_sigma, "per-frame σ of the log-scale step");
+  app.add_option("--mode-radius", to.mode_radius_mm,
+                 "estimate from the particles within this mean joint distance (mm) of the best one (0 = all, the paper's)");
+  app.add_option("--check-every", to.check_every,
+                 "every N frames compare the track with a full estimate; re-initialise when the metric prefers it (0 = off)");
+  app.add_option("--check-margin", to.check_margin_mm, "mm by which the full estimate must be predicted better");
+  app.add_option("--proposal-share", to.proposal_share,
+                 "share of particles proposed around the current frame's full-estimate candidates (0 = the paper's Brownian proposal only)");
+  app.add_option("--proposal-candidates", to.proposal_candidates, "K_t of the per-frame full estimates behind the proposals (0 = the model's)");
+  app.add_option("--lost-frames", to.lost_frames, "consecutive lost frames (or failed checks) before re-initialising");
+  bool single_init = false;
+  app.add_flag("--init-from-estimate", single_init,
+               "start all particles around the chosen estimate (default: spread over the K_t candidates)");
   CLI11_PARSE(app, argc, argv);
+  to.rotation_sigma_rad = Eigen::Vector3d(rot[0], rot[1], rot[2]);
+  to.translation_sigma_mm = Eigen::Vector3d(trans[0], trans[1], trans[2]);
+  to.init_from_candidates = !single_init;
   return liex_cli::guarded_main("liex-track", [&] {
     if (st.species == "fish") return run(liex::FishSkeleton{}, liex::render::Species::fish, st);
     if (st.species == "hand") return run(liex::HandSkeleton{}, liex::render::Species::hand, st);

@@ -20,7 +20,9 @@ if ((sanitize)); then
   echo "== liex: ASan + UBSan build ==" >&2
   # The library's code paths run under the sanitizers through the test programs (the fuzz replay
   # covers the model loaders); the example programs and benchmarks are checked by the first pass.
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLIEX_WERROR=ON -DLIEX_SANITIZE=ON \
+  # -g1: line tables only (enough for the sanitizers' stack traces; full -g costs build time).
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
+        -DLIEX_WERROR=ON -DLIEX_SANITIZE=ON \
         -DLIEX_BUILD_BENCHMARKS=OFF -DLIEX_BUILD_EXAMPLES=OFF >/dev/null
   cmake --build build-asan -j "$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

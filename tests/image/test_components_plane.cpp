@@ -1,6 +1,7 @@
 // Connected-component labelling and robust plane fitting.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include <liex/image/connected_components.hpp>
@@ -30,6 +31,61 @@ TEST(Components, LabelsSizesAndConnectivity) {
   std::vector<std::uint8_t> empty(24, 0);
   EXPECT_EQ(liex::keep_largest_component(empty, 6, 4, liex::Connectivity::eight, ws), 0);
   EXPECT_THROW(liex::label_components(m, 5, 4, liex::Connectivity::eight, ws), std::invalid_argument);
+}
+
+namespace {
+// Reference labelling by breadth-first flood fill from each unlabelled set pixel in raster order.
+std::vector<std::int32_t> flood_fill_labels(const std::vector<std::uint8_t>& m, int w, int h, bool eight) {
+  std::vector<std::int32_t> labels(m.size(), 0), queue;
+  std::int32_t next = 0;
+  for (int s = 0; s < w * h; ++s) {
+    if (!m[static_cast<std::size_t>(s)] || labels[static_cast<std::size_t>(s)]) continue;
+    labels[static_cast<std::size_t>(s)] = ++next;
+    queue.assign(1, s);
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const int u = queue[q] % w, v = queue[q] / w;
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) {
+          if ((du == 0 && dv == 0) || (!eight && du != 0 && dv != 0)) continue;
+          const int nu = u + du, nv = v + dv;
+          if (nu < 0 || nv < 0 || nu >= w || nv >= h) continue;
+          const auto i = static_cast<std::size_t>(nv * w + nu);
+          if (m[i] && !labels[i]) {
+            labels[i] = next;
+            queue.push_back(nv * w + nu);
+          }
+        }
+    }
+  }
+  return labels;
+}
+}  // namespace
+
+TEST(Components, RunLabellingMatchesAFloodFillOnRandomMasks) {
+  // Speckle, blobs and U shapes (components whose runs join late) at several densities and image
+  // shapes, both connectivities: identical labels (numbered in raster order) and sizes.
+  liex::Rng rng(42);
+  liex::ComponentWorkspace ws;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int w = 1 + trial % 23, h = 1 + (trial * 7) % 19;
+    const double density = 0.1 + 0.15 * (trial % 6);
+    std::vector<std::uint8_t> m(static_cast<std::size_t>(w * h));
+    for (auto& x : m) x = liex::uniform01(rng) < density ? 1 : 0;
+    for (const bool eight : {false, true}) {
+      const auto expected = flood_fill_labels(m, w, h, eight);
+      const int count = liex::label_components(m, w, h, eight ? liex::Connectivity::eight : liex::Connectivity::four, ws);
+      ASSERT_EQ(ws.labels, expected) << "trial " << trial << (eight ? " 8" : " 4") << "-connected";
+      std::vector<std::int32_t> sizes(static_cast<std::size_t>(count), 0);
+      for (auto l : expected)
+        if (l) ++sizes[static_cast<std::size_t>(l - 1)];
+      ASSERT_EQ(ws.sizes, sizes);
+      auto keep = m;
+      const int largest = liex::keep_largest_component(keep, w, h, eight ? liex::Connectivity::eight : liex::Connectivity::four, ws);
+      const int best = count ? static_cast<int>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin()) + 1 : 0;
+      for (std::size_t i = 0; i < m.size(); ++i) ASSERT_EQ(keep[i], expected[i] == best && best ? 1 : 0);
+      EXPECT_EQ(largest, count ? sizes[static_cast<std::size_t>(best - 1)] : 0);
+    }
+  }
 }
 
 TEST(Components, LargeBlobNeedsNoRecursion) {

@@ -116,6 +116,10 @@ TEST(LieXTracker, ReinitialisesWhenTheObjectJumps) {
   const auto seq = liex_test::render_walk(20, 33, kJump);
   TrackerOptions o;
   o.seed = 2;
+  // The paper's Brownian proposal: only a re-initialisation can bring the track to the new place.
+  // (With the default mixture proposal the particles proposed around the frame's own estimate
+  // follow the jump without one: FollowsAJumpWithTheMixtureProposal.)
+  o.proposal_share = 0.0;
   const TrackRun r = run(seq, o);
   {
     auto o1 = o;
@@ -155,6 +159,29 @@ TEST(LieXTracker, ReinitialisesWhenTheObjectJumps) {
   EXPECT_LE(after, 1.25 * estimated);
 }
 
+TEST(LieXTracker, FollowsAJumpWithTheMixtureProposal) {
+  constexpr int kJump = 10;
+  const auto seq = liex_test::render_walk(20, 33, kJump);
+  TrackerOptions o;  // proposal_share 0.1
+  o.seed = 2;
+  o.lost_frames = 0;  // never re-initialise: the proposal alone must find the new place
+  const TrackRun r = run(seq, o);
+  EXPECT_EQ(r.reinitialisations, 0);
+  const auto& est = fixture().estimator;
+  liex::EstimatorWorkspace<TrackModel> ws;
+  liex::Rng rng(5);
+  double after = 0, estimated = 0;
+  for (int f = kJump + 2; f < 20; ++f) {
+    after += liex_test::mean_joint_error(r.positions[f], seq.truth[f]);
+    estimated += liex_test::mean_joint_error(est.estimate(seq.depth[f], seq.camera, rng, ws).positions, seq.truth[f]);
+  }
+  after /= 20 - kJump - 2;
+  estimated /= 20 - kJump - 2;
+  std::printf("mixture proposal, 2 frames after the jump on: tracking %.2f mm, per-frame estimation %.2f mm\n", after,
+              estimated);
+  EXPECT_LE(after, 1.25 * estimated);
+}
+
 TEST(LieXTracker, EstimateIsTheWeightedMeanOfTheParticles) {
   TrackerOptions o;
   o.particles = 50;
@@ -186,6 +213,85 @@ TEST(LieXTracker, EstimateIsTheWeightedMeanOfTheParticles) {
   EXPECT_EQ(out.best_error_mm, lowest);
 }
 
+TEST(LieXTracker, ChecksAgainstAFullEstimateRescueTheTrack) {
+  // check_every = 1: each frame a full estimate is made beside the track; a margin no estimate can
+  // beat never re-initialises, one every estimate beats re-initialises on every frame from the
+  // check's estimate (whose pose is then the frame's output), and the run stays deterministic.
+  const auto& seq = fixture().walk;
+  TrackerOptions o;
+  o.particles = 40;
+  o.check_every = 1;
+  o.lost_frames = 1;
+  o.loss_threshold_mm = 1e9;  // only the checks may re-initialise
+  o.lost_distance_factor = 0;
+  o.check_margin_mm = 1e9;
+  Tracker never(fixture().estimator, o);
+  o.check_margin_mm = -1e9;
+  Tracker always(fixture().estimator, o), again(fixture().estimator, o);
+  const int n = 8;
+  for (int f = 0; f < n; ++f) {
+    never.track(seq.depth[f], seq.camera);
+    const auto& a = always.track(seq.depth[f], seq.camera);
+    const auto& b = again.track(seq.depth[f], seq.camera);
+    EXPECT_TRUE(a.initialised);
+    for (int j = 0; j < 5; ++j) {
+      EXPECT_EQ(a.positions[static_cast<std::size_t>(j)], b.positions[static_cast<std::size_t>(j)]);
+      EXPECT_EQ(a.positions[static_cast<std::size_t>(j)], always.last_full_estimate().positions[static_cast<std::size_t>(j)]);
+    }
+  }
+  EXPECT_EQ(never.reinitialisations(), 0);
+  EXPECT_EQ(always.reinitialisations(), n - 1);
+}
+
+TEST(PoseParticleEstimator, ModeRadiusKeepsTheDominantHypothesisOnly) {
+  // Two hypotheses of one mouse: 6 particles near pose A and 4 near A turned round (π about the
+  // camera axis through its centroid). The paper's weighted average lies between them; with a mode
+  // radius the estimate is the weighted mean of the best particle's cluster alone.
+  const TrackModel model;
+  using Particle = liex::tracking::PoseParticle<TrackModel>;
+  std::vector<Particle> particles;
+  std::vector<double> weights;
+  auto params = liex::zero_params(model);
+  const liex::SE3<double> a(liex::SO3<double>::exp(Eigen::Vector3d(0, 0, 0.3)), Eigen::Vector3d(10, -5, 800));
+  const liex::SO3<double> turn = liex::SO3<double>::rot_z(3.14159);
+  for (int i = 0; i < 10; ++i) {
+    const bool first = i < 6;
+    const Eigen::Vector3d jitter(0.3 * i, -0.2 * i, 0.1 * i);
+    liex::SE3<double> g = liex::SE3<double>::translation_only(jitter) * a;
+    if (!first) {
+      const Eigen::Vector3d t = g.translation();
+      g = liex::SE3<double>(turn, t - turn * t + Eigen::Vector3d(40, 0, 0)) * g;
+    }
+    liex::set_base_transform(model, params, g);
+    particles.push_back({liex::PoseCandidate<TrackModel>(model, params, 1.0), first ? 4.0f : 6.0f});
+    weights.push_back(first ? (i == 2 ? 0.2 : 0.1) : 0.075);
+  }
+  liex::tracking::PoseParticleEstimator<TrackModel> all(model), mode(model);
+  mode.set_mode_radius(15.0);
+  all.prepare(particles.size());
+  mode.prepare(particles.size());
+  Particle out_all, out_mode;
+  out_all = out_mode = particles[0];
+  all.estimate(particles, weights, out_all);
+  mode.estimate(particles, weights, out_mode);
+  EXPECT_EQ(all.best(), 2u);
+  EXPECT_EQ(mode.best(), 2u);
+  for (int j = 0; j < model.num_joints(); ++j) {
+    Eigen::Vector3d everything = Eigen::Vector3d::Zero(), cluster = Eigen::Vector3d::Zero();
+    double wc = 0;
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+      everything += weights[i] * particles[i].pose.position(j);
+      if (i < 6) cluster += weights[i] * particles[i].pose.position(j), wc += weights[i];
+    }
+    cluster /= wc;
+    EXPECT_LT((all.mean_positions()[static_cast<std::size_t>(j)] - everything).norm(), 1e-9);
+    EXPECT_LT((mode.mean_positions()[static_cast<std::size_t>(j)] - cluster).norm(), 1e-9);
+  }
+  // The cluster's base mean stays next to pose A; the overall one does not.
+  EXPECT_LT((mode.mean_base().translation() - a.translation()).norm(), 3.0);
+  EXPECT_GT((mode.mean_positions()[4] - all.mean_positions()[4]).norm(), 5.0);
+}
+
 TEST(LieXTracker, RejectsInvalidOptions) {
   const auto& est = fixture().estimator;
   const auto throws_naming = [&](TrackerOptions o, const char* what) {
@@ -208,6 +314,12 @@ TEST(LieXTracker, RejectsInvalidOptions) {
   o = {};
   o.step = 0;
   throws_naming(o, "step");
+  o = {};
+  o.mode_radius_mm = -1;
+  throws_naming(o, "mode_radius_mm");
+  o = {};
+  o.check_every = -2;
+  throws_naming(o, "check_every");
 }
 
 // --- Savitzky–Golay smoothing ----------------------------------------------------------------

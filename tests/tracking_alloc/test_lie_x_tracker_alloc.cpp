@@ -85,10 +85,21 @@ TEST(LieXTrackerAllocation, FramesAfterTheFirstAllocateNothing) {
   const auto estimator = liex_test::train_tiny_mouse_estimator(size);
   constexpr int kJump = 8;
   const auto seq = liex_test::render_walk(14, 5, kJump);  // the jump forces a re-initialisation
-  for (const int threads : {1, 2}) {
+  for (const int threads : {1, 2, -1}) {
+    // -1: one thread with every frame checked against a full estimate (its rescues re-initialise)
+    // and a share of the particles proposed around that estimate's candidates.
     liex::tracking::TrackerOptions o;
-    o.threads = threads;
+    o.threads = std::max(1, threads);
     o.particles = 64;
+    o.proposal_share = 0.0;  // the paper's proposal: the jump needs a re-initialisation
+    if (threads < 0) {
+      o.check_every = 1;
+      o.check_margin_mm = -1e9;  // every check prefers the full estimate
+      o.lost_frames = 1;
+      o.mode_radius_mm = 10.0;
+      o.proposal_share = 0.3;
+      o.proposal_candidates = 3;  // fewer than the full estimates' K_t: the workspaces swap sizes
+    }
     Tracker tracker(estimator, o);
     tracker.track(seq.depth[0], seq.camera);
     const long before = g_allocations.load();

@@ -78,7 +78,13 @@ class PoseEstimator {
   /// The same on an already extracted object view and start point.
   EstimateResult<M> estimate_view(const DepthView& view, const typename M::Vector3& start, Rng& rng,
                                   EstimatorWorkspace<M>& ws) const {
-    const int k = std::max(1, options_.candidates);
+    return estimate_view(view, start, rng, ws, options_.candidates);
+  }
+
+  /// The same with `candidates` initial poses instead of the options' K_t.
+  EstimateResult<M> estimate_view(const DepthView& view, const typename M::Vector3& start, Rng& rng,
+                                  EstimatorWorkspace<M>& ws, int candidates) const {
+    const int k = std::max(1, candidates);
     const int joints = model_.num_joints();
     initial_poses(model_, start, k, rng, ws.candidates, options_.initial);
     ws.scores.resize(static_cast<std::size_t>(k));

@@ -1,10 +1,16 @@
-// Connected components of a binary pixel mask (row-major, non-zero = set), by flood fill with an explicit
-// stack (no recursion, so large blobs cannot overflow the call stack). Buffers live in a workspace that
-// callers keep across frames, so labelling allocates only when the image grows.
+// Connected components of a binary pixel mask (row-major, non-zero = set) by run-length union-find:
+// each row's runs of set pixels are joined with the overlapping runs of the row above (4- or
+// 8-connected), components are the union-find roots, and the pixels are labelled run by run. It
+// touches each set pixel a constant number of times and needs no recursion or pixel stack, which
+// matters for noisy depth masks with thousands of speckle components (the flood fill it replaced
+// spent 60 % of a mouse frame's estimation time here). Buffers live in a workspace that callers
+// keep across frames, so labelling allocates only when the image (or its run count) grows.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -17,11 +23,38 @@ enum class Connectivity {
   eight = 8,  ///< edge and corner neighbours
 };
 
+/// A horizontal run of set pixels: [begin, end) of row `row`.
+struct PixelRun {
+  std::int32_t row = 0, begin = 0, end = 0;
+  std::int32_t parent = 0;  ///< union-find parent (a run index); a root's is itself
+};
+
 struct ComponentWorkspace {
   std::vector<std::int32_t> labels;  ///< per pixel: 0 = not set, k ≥ 1 = component k
   std::vector<std::int32_t> sizes;   ///< sizes[k − 1] = pixel count of component k
-  std::vector<std::int32_t> stack;   ///< flood-fill stack of pixel indices
+  std::vector<PixelRun> runs;        ///< the mask's runs in raster order
+  std::vector<std::int32_t> run_labels;  ///< per run: its component
 };
+
+namespace components_detail {
+inline std::int32_t find_root(std::vector<PixelRun>& runs, std::int32_t i) {
+  while (runs[std::size_t(i)].parent != i) {
+    auto& r = runs[std::size_t(i)];
+    r.parent = runs[std::size_t(r.parent)].parent;  // path halving
+    i = r.parent;
+  }
+  return i;
+}
+/// Joins the components of runs a and b; the root is the lower run index (the earlier run in
+/// raster order), so a component's root is its first run.
+inline void join(std::vector<PixelRun>& runs, std::int32_t a, std::int32_t b) {
+  a = find_root(runs, a);
+  b = find_root(runs, b);
+  if (a == b) return;
+  if (a < b) runs[std::size_t(b)].parent = a;
+  else runs[std::size_t(a)].parent = b;
+}
+}  // namespace components_detail
 
 /// Labels the set pixels of `mask` (width × height) into ws.labels / ws.sizes; returns the number of
 /// components. Components are numbered in raster order of their first (top-left-most) pixel.
@@ -34,37 +67,46 @@ inline int label_components(std::span<const std::uint8_t> mask, int width, int h
   if (n > std::size_t(INT32_MAX)) throw std::invalid_argument("label_components: image too large for 32-bit labels");
   ws.labels.assign(n, 0);
   ws.sizes.clear();
-  ws.stack.clear();
-  ws.stack.reserve(n);
-  const bool diag = connectivity == Connectivity::eight;
-  std::int32_t label = 0;
-  for (std::size_t seed = 0; seed < n; ++seed) {
-    if (!mask[seed] || ws.labels[seed] != 0) continue;
-    ++label;
-    std::int32_t count = 0;
-    ws.labels[seed] = label;
-    ws.stack.push_back(static_cast<std::int32_t>(seed));
-    while (!ws.stack.empty()) {
-      const std::int32_t p = ws.stack.back();
-      ws.stack.pop_back();
-      ++count;
-      const int u = p % width, v = p / width;
-      for (int dv = -1; dv <= 1; ++dv) {
-        const int nv = v + dv;
-        if (nv < 0 || nv >= height) continue;
-        for (int du = -1; du <= 1; ++du) {
-          if ((du == 0 && dv == 0) || (!diag && du != 0 && dv != 0)) continue;
-          const int nu = u + du;
-          if (nu < 0 || nu >= width) continue;
-          const std::size_t q = std::size_t(nv) * std::size_t(width) + std::size_t(nu);
-          if (mask[q] && ws.labels[q] == 0) {
-            ws.labels[q] = label;  // labelled when pushed, so each pixel enters the stack once
-            ws.stack.push_back(static_cast<std::int32_t>(q));
-          }
-        }
-      }
+  ws.runs.clear();
+  // 8-connectivity also joins runs that touch only diagonally.
+  const std::int32_t d = connectivity == Connectivity::eight ? 1 : 0;
+  std::size_t prev_first = 0, prev_last = 0;  // the previous row's runs: [prev_first, prev_last)
+  for (int v = 0; v < height; ++v) {
+    const std::uint8_t* row = mask.data() + std::size_t(v) * std::size_t(width);
+    const std::size_t first = ws.runs.size();
+    std::size_t k = prev_first;  // the first run above that may still overlap
+    int u = 0;
+    while (u < width) {
+      while (u < width && !row[u]) ++u;
+      if (u == width) break;
+      const int b = u;
+      while (u < width && row[u]) ++u;
+      const auto self = static_cast<std::int32_t>(ws.runs.size());
+      ws.runs.push_back({v, b, u, self});
+      // Runs above that end before this one starts (less the diagonal) overlap no later run either.
+      while (k < prev_last && ws.runs[k].end + d <= b) ++k;
+      for (std::size_t j = k; j < prev_last && ws.runs[j].begin < u + d; ++j)
+        components_detail::join(ws.runs, self, static_cast<std::int32_t>(j));
     }
-    ws.sizes.push_back(count);
+    prev_first = first;
+    prev_last = ws.runs.size();
+  }
+  ws.run_labels.resize(ws.runs.size());
+  std::int32_t label = 0;
+  for (std::size_t i = 0; i < ws.runs.size(); ++i) {
+    const auto root = components_detail::find_root(ws.runs, static_cast<std::int32_t>(i));
+    // Roots are each component's first run, met before its other runs.
+    if (root == static_cast<std::int32_t>(i)) {
+      ws.run_labels[i] = ++label;
+      ws.sizes.push_back(0);
+    } else {
+      ws.run_labels[i] = ws.run_labels[std::size_t(root)];
+    }
+    const auto& r = ws.runs[i];
+    const std::int32_t l = ws.run_labels[i];
+    ws.sizes[std::size_t(l - 1)] += r.end - r.begin;
+    std::fill_n(ws.labels.begin() + std::ptrdiff_t(std::size_t(r.row) * std::size_t(width) + std::size_t(r.begin)),
+                r.end - r.begin, l);
   }
   return label;
 }
@@ -79,7 +121,11 @@ inline int keep_largest_component(std::span<std::uint8_t> mask, int width, int h
   for (std::int32_t k = 1; k < count; ++k)
     if (ws.sizes[std::size_t(k)] > ws.sizes[std::size_t(best)]) best = k;
   const std::int32_t keep = best + 1;
-  for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = ws.labels[i] == keep ? 1 : 0;
+  for (std::size_t i = 0; i < ws.runs.size(); ++i) {
+    const auto& r = ws.runs[i];
+    std::memset(mask.data() + std::size_t(r.row) * std::size_t(width) + std::size_t(r.begin), ws.run_labels[i] == keep ? 1 : 0,
+                std::size_t(r.end - r.begin));
+  }
   return ws.sizes[std::size_t(best)];
 }
 

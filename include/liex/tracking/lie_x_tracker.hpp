@@ -47,11 +47,11 @@ struct TrackerOptions {
   /// rotation (rad) about the base's x, y, z (z is the in-plane axis for top-view skeletons) and
   /// translation (mm) along them. C = diag(σ_ω², σ_ν²) unless `covariance` is non-zero.
   Eigen::Vector3d rotation_sigma_rad{0.03, 0.03, 0.10};
-  Eigen::Vector3d translation_sigma_mm{4.0, 4.0, 1.5};
+  Eigen::Vector3d translation_sigma_mm{2.5, 2.5, 1.0};
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();  ///< full C; non-zero overrides the σ's
   double step = 1.0;         ///< δ of the Brownian motion per frame (the increment is √δ·ξ)
-  double scale_sigma = 0.01;  ///< σ of the per-frame log-scale step (0: scale fixed per particle)
-  double weight_sigma_mm = 5.0;  ///< σ of π ∝ exp(−m²/2σ²)
+  double scale_sigma = 0.0;  ///< σ of the per-frame log-scale step (0: scale fixed per particle)
+  double weight_sigma_mm = 3.0;  ///< σ of π ∝ exp(−m²/2σ²)
   ResamplingScheme resampling = ResamplingScheme::multinomial;
   int threads = 1;  ///< particle scoring threads (≤ 0: hardware concurrency)
   std::uint64_t seed = 0;
@@ -68,6 +68,24 @@ struct TrackerOptions {
   double lost_distance_factor = 1.0; ///< mean centroid this many skeleton lengths off the start → lost (≤ 0: off)
   int lost_frames = 2;               ///< consecutive lost frames → re-initialise (≤ 0: never)
   bool cascade_base = false;         ///< also run the cascade's base stages (paper: Brownian only)
+  /// Beyond the paper: every `check_every` frames (0 = never) a full pose estimate is made beside the
+  /// track; when the learned metric predicts it better than the track's mean pose by more than
+  /// `check_margin_mm` on `lost_frames` consecutive checks, the track is lost (e.g. it has turned
+  /// round or slid off the body while its own predicted error stayed low) and re-initialises from
+  /// that estimate.
+  int check_every = 0;
+  double check_margin_mm = 2.0;
+  /// Beyond the paper (a detector-driven mixture proposal, as in boosted particle filters): this share
+  /// of the particles is proposed each frame around the candidates of a full estimate of that frame
+  /// (drawn ∝ exp(−m²/2σ²) of their predicted errors), the rest by the Brownian step from their own
+  /// state. 0 = the paper's proposal. A full estimate is then made every frame (it also serves the
+  /// checks above).
+  double proposal_share = 0.1;
+  /// K_t of those per-frame full estimates (0 = the estimator's own K_t).
+  int proposal_candidates = 0;
+  /// > 0: the estimate is the weighted mean of the particles within this mean joint distance (mm) of
+  /// the best one (the dominant hypothesis); 0: of all particles (the paper's weighted average).
+  double mode_radius_mm = 0.0;
   JointStart joint_start = JointStart::home;
   std::size_t block_size = 16;       ///< particles per random stream (part of the stream layout)
 };
@@ -103,7 +121,7 @@ class LieXTracker {
         motion_(covariance(options_), options_.step),
         init_motion_(covariance(options_) * (options_.init_spread * options_.init_spread), options_.step),
         filter_(std::make_unique<Filter>(static_cast<std::size_t>(options_.particles), filter_options(options_),
-                                         PoseParticleEstimator<M>(model_))) {
+                                         make_estimator(model_, options_))) {
     view_options_ = estimator.options().view;
     view_options_.foreground.compute_cloud = false;  // the view needs the mask and statistics only
     out_.positions = make_joint_array<Vector3>(model_, Vector3::Zero());
@@ -119,6 +137,7 @@ class LieXTracker {
     filter_->reset(seed);
     estimate_rng_ = make_stream(seed, kEstimateStream);
     lost_count_ = 0;
+    check_count_ = 0;
     frame_ = 0;
     reinitialisations_ = 0;
   }
@@ -145,9 +164,20 @@ class LieXTracker {
       out_.frame = frame_++;
       return out_;
     }
-    const PoseParticleTransition<M, CascadeLearner, MetricLearner> transition{
+    const bool check = options_.check_every > 0 && frame_ % options_.check_every == 0;
+    const bool propose = options_.proposal_share > 0.0;
+    if (check || propose) {
+      check_ = estimator_->estimate_view(view, start, estimate_rng_, check_ws_, check_candidates());
+      if (propose) candidate_cdf(check_ws_, check_.predicted_error_mm, proposal_cdf_);
+    }
+    PoseParticleTransition<M, CascadeLearner, MetricLearner> transition{
         &model_, &estimator_->cascade(), &estimator_->metric(), &view, &motion_,
         options_.scale_sigma, options_.cascade_base, options_.joint_start};
+    if (propose) {
+      transition.proposals = std::span<const PoseCandidate<M>>(check_ws_.candidates);
+      transition.proposal_cdf = std::span<const double>(proposal_cdf_);
+      transition.proposal_share = options_.proposal_share;
+    }
     const StepReport& report = filter_->step(transition, MetricLikelihood<M>{options_.weight_sigma_mm});
     const auto& est = filter_->estimator();
     const Particle& best = filter_->particles()[est.best()];
@@ -164,7 +194,21 @@ class LieXTracker {
 
     out_.lost = is_lost(start);
     lost_count_ = out_.lost ? lost_count_ + 1 : 0;
-    if (options_.lost_frames > 0 && lost_count_ >= options_.lost_frames) {
+    bool rescue = false;
+    if (check) {
+      const bool better = static_cast<double>(check_.predicted_error_mm) + options_.check_margin_mm <
+                          static_cast<double>(out_.predicted_error_mm);
+      check_count_ = better ? check_count_ + 1 : 0;
+      rescue = better && check_count_ >= std::max(1, options_.lost_frames);
+    }
+    if (rescue) {
+      // Re-initialise from the check's estimate (its candidates become the initial hypotheses).
+      std::swap(full_, check_);
+      std::swap(estimator_ws_, check_ws_);
+      seed_from_full();
+      out_.lost = true;
+      ++reinitialisations_;
+    } else if (options_.lost_frames > 0 && lost_count_ >= options_.lost_frames) {
       initialise(view, start);
       out_.lost = true;
       ++reinitialisations_;
@@ -197,6 +241,10 @@ class LieXTracker {
     if (!(o.rotation_sigma_rad.minCoeff() >= 0.0) || !(o.translation_sigma_mm.minCoeff() >= 0.0))
       bad("Brownian sigmas must be >= 0");
     if (std::isnan(o.loss_threshold_mm) || std::isnan(o.lost_distance_factor)) bad("loss settings must not be NaN");
+    if (!(o.mode_radius_mm >= 0.0)) bad("mode_radius_mm must be >= 0");
+    if (o.check_every < 0 || std::isnan(o.check_margin_mm)) bad("check_every must be >= 0 and check_margin_mm a number");
+    if (!(o.proposal_share >= 0.0 && o.proposal_share <= 1.0)) bad("proposal_share must be in [0, 1]");
+    if (o.proposal_candidates < 0) bad("proposal_candidates must be >= 0");
     if (o.block_size == 0) bad("block_size must be > 0");
     return o;
   }
@@ -208,6 +256,11 @@ class LieXTracker {
       c(3 + k, 3 + k) = o.translation_sigma_mm(k) * o.translation_sigma_mm(k);
     }
     return c;
+  }
+  static PoseParticleEstimator<M> make_estimator(const M& model, const TrackerOptions& o) {
+    PoseParticleEstimator<M> e(model);
+    e.set_mode_radius(o.mode_radius_mm);
+    return e;
   }
   static ParticleFilterOptions filter_options(const TrackerOptions& o) {
     ParticleFilterOptions f;
@@ -223,7 +276,10 @@ class LieXTracker {
   // Sizes the view's buffers for the largest crop of this camera, so later frames never grow them.
   void reserve_view(const DepthImage& depth) {
     view_ws_.crop.pixels().reserve(depth.size());
-    view_ws_.foreground.work.components.sizes.reserve(depth.size() / 4 + 16);
+    auto& components = view_ws_.foreground.work.components;
+    components.sizes.reserve(depth.size() / 4 + 16);
+    components.runs.reserve(depth.size() / 4 + 16);
+    components.run_labels.reserve(depth.size() / 4 + 16);
   }
 
   bool is_lost(const Vector3& start) const {
@@ -238,21 +294,48 @@ class LieXTracker {
 
   void initialise(const DepthView& view, const Vector3& start) {
     full_ = estimator_->estimate_view(view, start, estimate_rng_, estimator_ws_);
+    if ((options_.check_every > 0 || options_.proposal_share > 0.0) && check_ws_.candidates.empty()) {
+      check_ws_ = estimator_ws_;  // sized once, so the checks never allocate
+      check_ = full_;
+      const auto most = static_cast<std::size_t>(std::max(check_candidates(), estimator_->options().candidates));
+      check_ws_.candidates.reserve(most);
+      check_ws_.scores.reserve(most);
+      check_ws_.visited.reserve(most);
+      check_ws_.anchors.reserve(most * static_cast<std::size_t>(model_.num_joints()));
+      estimator_ws_.candidates.reserve(most);
+      estimator_ws_.scores.reserve(most);
+      estimator_ws_.visited.reserve(most);
+      estimator_ws_.anchors.reserve(most * static_cast<std::size_t>(model_.num_joints()));
+      proposal_cdf_.reserve(most);
+    }
+    seed_from_full();
+  }
+
+  int check_candidates() const {
+    return options_.proposal_candidates > 0 ? options_.proposal_candidates : estimator_->options().candidates;
+  }
+
+  // CDF of π(m) over a full estimate's candidates (relative to the chosen one's m0, so that it never
+  // underflows to 0). `cdf` keeps its capacity.
+  void candidate_cdf(const EstimatorWorkspace<M>& ws, float chosen, std::vector<double>& cdf) const {
+    cdf.resize(ws.candidates.size());
+    double total = 0;
+    const double m0 = static_cast<double>(chosen), two_s2 = 2.0 * options_.weight_sigma_mm * options_.weight_sigma_mm;
+    for (std::size_t k = 0; k < ws.candidates.size(); ++k) {
+      const double m = static_cast<double>(ws.scores[k]);
+      const double w = std::exp(-(m * m - m0 * m0) / two_s2);
+      total += std::isfinite(w) ? w : 0.0;
+      cdf[k] = total;
+    }
+  }
+
+  // Initialises the particles from full_ and its candidates (estimator_ws_).
+  void seed_from_full() {
     seed_pose_ = PoseCandidate<M>(model_, full_.params, full_.scale);
     const float predicted = full_.predicted_error_mm;
     const auto& candidates = estimator_ws_.candidates;
     const bool multi = options_.init_from_candidates && candidates.size() > 1;
-    if (multi) {
-      // CDF of π(m) over the candidates (relative to the best, so that it never underflows to 0).
-      init_cdf_.resize(candidates.size());
-      double total = 0;
-      for (std::size_t k = 0; k < candidates.size(); ++k) {
-        const double m = static_cast<double>(estimator_ws_.scores[k]), m0 = static_cast<double>(predicted);
-        const double w = std::exp(-(m * m - m0 * m0) / (2.0 * options_.weight_sigma_mm * options_.weight_sigma_mm));
-        total += std::isfinite(w) ? w : 0.0;
-        init_cdf_[k] = total;
-      }
-    }
+    if (multi) candidate_cdf(estimator_ws_, predicted, init_cdf_);
     filter_->initialize([&](Particle& out, Rng& rng) {
       const PoseCandidate<M>* from = &seed_pose_;
       if (multi) {
@@ -277,6 +360,7 @@ class LieXTracker {
     out_.ess = filter_->effective_sample_size();
     out_.initialised = true;
     lost_count_ = 0;
+    check_count_ = 0;
   }
 
   const Estimator* estimator_;
@@ -286,15 +370,17 @@ class LieXTracker {
   std::unique_ptr<Filter> filter_;
   ObjectViewOptions view_options_;
   ObjectViewWorkspace view_ws_;
-  EstimatorWorkspace<M> estimator_ws_;
-  EstimateResult<M> full_;
+  EstimatorWorkspace<M> estimator_ws_, check_ws_;
+  EstimateResult<M> full_, check_;
   PoseCandidate<M> seed_pose_;
   std::vector<double> init_cdf_;  ///< over the full estimate's candidates (sized once)
+  std::vector<double> proposal_cdf_;  ///< over the check estimate's candidates (proposal_share > 0)
   JointArray<M, FeatureAnchor> anchors_{};
   Rng estimate_rng_;
   TrackFrame<M> out_;
   double length_ = 0.0;  ///< Σ bone lengths at scale 1 (mm)
   int lost_count_ = 0;
+  int check_count_ = 0;
   int reinitialisations_ = 0;
   long frame_ = 0;
 };

@@ -107,16 +107,33 @@ struct PoseParticleTransition {
   double scale_sigma = 0.0;     ///< σ of the log-scale step per frame (0: the scale is kept)
   bool cascade_base = false;    ///< also re-run the cascade's base stages after the Brownian step
   JointStart joint_start = JointStart::home;
+  /// Optional mixture proposal (liex, beyond the paper): with probability `proposal_share` a particle
+  /// starts from one of `proposals` (e.g. the current frame's full-estimate candidates), drawn by the
+  /// cumulative weights `proposal_cdf`, instead of from its own previous state.
+  std::span<const PoseCandidate<M>> proposals{};
+  std::span<const double> proposal_cdf{};
+  double proposal_share = 0.0;
 
-  void propagate(const PoseParticle<M>& in, PoseParticle<M>& out, Rng& rng) const {
-    out.pose.params = in.pose.params;
-    out.pose.scale = in.pose.scale;
+  void propagate(const PoseParticle<M>& previous, PoseParticle<M>& out, Rng& rng) const {
+    const PoseCandidate<M>* from = &previous.pose;
+    if (proposal_share > 0.0 && !proposals.empty()) {
+      // Fixed draw order: two uniforms first (whether, and which candidate), always drawn.
+      const double u = uniform01(rng), v = uniform01(rng) * proposal_cdf.back();
+      if (u < proposal_share) {
+        std::size_t k = 0;
+        while (k + 1 < proposal_cdf.size() && !(v < proposal_cdf[k])) ++k;
+        from = &proposals[k];
+      }
+    }
+    const PoseCandidate<M>& in = *from;
+    out.pose.params = in.params;
+    out.pose.scale = in.scale;
     // Fixed draw order per particle: 6 normals for ξ, then one for the scale.
-    const SE3<S> g = motion->step(base_transform(*model, in.pose.params), rng);
+    const SE3<S> g = motion->step(base_transform(*model, in.params), rng);
     const double z = standard_normal<double>(rng);
     if (joint_start == JointStart::home) reset_non_base_joints(*model, out.pose.params);
     set_base_transform(*model, out.pose.params, g);
-    if (scale_sigma > 0.0) out.pose.scale = in.pose.scale * static_cast<S>(std::exp(scale_sigma * z));
+    if (scale_sigma > 0.0) out.pose.scale = in.scale * static_cast<S>(std::exp(scale_sigma * z));
     out.pose.refresh_all(*model);
     apply_cascade_stages(*model, *cascade, *view, out.pose, cascade_base);
     pose_particles_detail::AnchorScratch<M> anchors(*model);
@@ -145,21 +162,49 @@ class PoseParticleEstimator {
   explicit PoseParticleEstimator(const M& model, MeanOptions mean = {.max_iterations = 50, .tolerance = 1e-10})
       : model_(&model), mean_options_(mean), positions_(make_joint_array<Vector3>(model, Vector3::Zero())) {}
 
-  void prepare(std::size_t n) { bases_.resize(n); }
+  void prepare(std::size_t n) {
+    bases_.resize(n);
+    local_.resize(n);
+  }
 
-  void estimate(std::span<const PoseParticle<M>> particles, std::span<const double> weights, PoseParticle<M>& out) {
+  /// > 0: estimate from the particles whose mean joint distance to the best particle is at most
+  /// this (mm), their weights renormalised — the mean of the dominant mode when the particle set
+  /// holds several hypotheses (e.g. a body seen both ways round), whose overall mean lies between
+  /// them. 0: all particles (the paper's weighted average).
+  void set_mode_radius(double mm) { mode_radius_mm_ = mm; }
+  double mode_radius() const { return mode_radius_mm_; }
+
+  void estimate(std::span<const PoseParticle<M>> particles, std::span<const double> all_weights, PoseParticle<M>& out) {
     const M& model = *model_;
     if (bases_.size() != particles.size()) bases_.resize(particles.size());
+    best_ = 0;
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      if (all_weights[i] > all_weights[best_]) best_ = i;
+    std::span<const double> weights = all_weights;
+    if (mode_radius_mm_ > 0.0) {
+      if (local_.size() != particles.size()) local_.resize(particles.size());
+      const auto& b = particles[best_].pose;
+      double total = 0.0;
+      for (std::size_t i = 0; i < particles.size(); ++i) {
+        double d = 0.0;
+        for (int j = 0; j < model.num_joints(); ++j)
+          d += static_cast<double>((particles[i].pose.position(j) - b.position(j)).norm());
+        local_[i] = d <= mode_radius_mm_ * model.num_joints() ? all_weights[i] : 0.0;
+        total += local_[i];
+      }
+      if (total > 0.0) {
+        for (auto& w : local_) w /= total;
+        weights = std::span<const double>(local_);
+      }
+    }
     for (std::size_t i = 0; i < particles.size(); ++i) bases_[i] = particles[i].pose.frames[0];
     mean_base_ = karcher_mean<SE3<S>>(std::span<const SE3<S>>(bases_), weights, mean_options_);
     for (auto& p : positions_) p.setZero();
     out.pose.params = particles[0].pose.params;
     out.pose.params.setZero();
     double log_scale = 0.0;
-    best_ = 0;
     for (std::size_t i = 0; i < particles.size(); ++i) {
       const double w = weights[i];
-      if (w > weights[best_]) best_ = i;
       if (!(w > 0.0)) continue;
       const auto& c = particles[i].pose;
       for (int j = 0; j < model.num_joints(); ++j) positions_[static_cast<std::size_t>(j)] += static_cast<S>(w) * c.position(j);
@@ -184,6 +229,8 @@ class PoseParticleEstimator {
   const M* model_ = nullptr;
   MeanOptions mean_options_;
   std::vector<SE3<S>> bases_;
+  std::vector<double> local_;  ///< the dominant mode's renormalised weights (sized in prepare)
+  double mode_radius_mm_ = 0.0;
   SE3<S> mean_base_;
   JointArray<M, Vector3> positions_{};
   std::size_t best_ = 0;
