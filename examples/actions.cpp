@@ -6,6 +6,7 @@
 //   liex-actions --convert utkinect --data ../shared/data/utkinect --out build/actions/utkinect
 //   liex-actions --convert florence3d --data ../shared/data/florence3d --out build/actions/florence3d
 //   liex-actions --fish-synthetic --features both --continuous 3000 --json fish.json --out DIR
+//   liex-actions --fish-synthetic --fish-noise pipeline --fish-model DIR/model.liexmodel --features both
 //
 // The manifest is a CSV `sequence,label,subject` (liex/action/manifest.hpp); each sequence is a pose
 // sequence file (one frame per line, J joints × x y z, NaN = missing) in the skeleton file's joint
@@ -15,6 +16,9 @@
 // concatenation; the top level of --json is the concatenation, "by_features" holds each kind.
 // --fish-synthetic generates the synthetic fish action set (docs/actions.md §10-12) instead of reading
 // a manifest; its --json top level is the Lie result and "by_features" holds lie and joints.
+// --fish-noise pipeline renders every frame and estimates (--fish-pipeline estimate) or tracks
+// (track) it with a fish estimator (--fish-model, else trained here with the quick preset), so R_a
+// sees estimated poses; the JSON's "pipeline" holds the pose error, frames, fps and held frames.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -29,11 +33,13 @@
 #include <liex/action.hpp>
 #include <liex/action/continuous.hpp>
 #include <liex/action/fish_actions.hpp>
+#include <liex/action/fish_pipeline.hpp>
 #include <liex/action/fish_recording.hpp>
 #include <liex/io/pose_sequence.hpp>
 #include <liex/kinematics.hpp>
 
 #include "common/cli.hpp"
+#include "common/species_pipeline.hpp"
 
 namespace {
 
@@ -51,6 +57,8 @@ struct Settings {
   // --fish-synthetic mode.
   bool fish_synthetic = false;
   std::string fish_noise = "tracker";
+  std::string fish_model, fish_pipeline = "estimate";  // --fish-noise pipeline
+  int fish_candidates = 0, fish_particles = 200;
   int fish_train = 426, fish_test = 173, fish_max_frames = 135, continuous = 0, window = 32, stride = 4;
   int min_bout = 5, stitch_gap = 4;
   float threshold = 0.4f;
@@ -321,6 +329,164 @@ int run_experiment(const Settings& st) {
   return 0;
 }
 
+// --fish-noise pipeline: the fish estimator (--fish-model FILE, else trained here with the fish
+// quick preset exactly as `liex-fish --preset quick --seed S` does) and the hook that renders and
+// estimates or tracks every frame (liex/action/fish_pipeline.hpp).
+struct FishPipelineRun {
+  liex::FishEstimateHook hook;
+  std::shared_ptr<liex::FishPipelineLog> log = std::make_shared<liex::FishPipelineLog>();
+  nlohmann::ordered_json info;
+  std::vector<std::string> notes;  // printed with the results
+};
+
+FishPipelineRun make_fish_pipeline(const Settings& st, int sequences) {
+  namespace lp = liex::pipeline;
+  FishPipelineRun p;
+  const liex::FishSkeleton model;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::optional<liex::FishEstimator> estimator;
+  if (!st.fish_model.empty()) {
+    estimator.emplace(liex::load_fish_estimator(st.fish_model));
+    p.info["model"] = st.fish_model;
+    p.notes.push_back("model               " + st.fish_model);
+  } else {
+    log(st, "no --fish-model: training a fish estimator with the quick preset");
+    lp::PipelineConfig c = lp::make_config(liex::render::Species::fish, lp::Preset::quick);
+    c.training.threads = st.threads;
+    c.training.seed = st.forest.seed;
+    c.training.quiet = st.quiet;
+    c.training.cascade.name = "fish cascade";
+    liex_cli::SpeciesSettings ss;
+    ss.seed = st.forest.seed;
+    ss.threads = st.threads;
+    ss.quiet = st.quiet;
+    lp::PoseList train_poses, test_poses;
+    std::string source;
+    liex_cli::plan_poses(model, c, ss, train_poses, test_poses, source);
+    lp::DatasetOptions d;
+    d.seed = liex::mix_seed(ss.seed ^ 0xD47Aull);
+    d.threads = st.threads;
+    d.quiet = st.quiet;
+    d.name = "fish train";
+    const auto train = lp::render_dataset(model, liex::render::setups::fish(), train_poses, c.view, d);
+    if (train.size() == 0) throw std::runtime_error("fish quick preset: no usable rendered training frames");
+    estimator.emplace(lp::train_lie_x(model, train, c.training, c.estimator));
+    double lo = 1e300, hi = 0;
+    for (const auto& ex : train.examples) lo = std::min(lo, ex.truth_scale), hi = std::max(hi, ex.truth_scale);
+    p.info["model"] = "fish quick preset, trained here (" + source + ")";
+    p.info["training_frames"] = train.size();
+    p.info["training_scale_range"] = {lo, hi};
+    char line[200];
+    std::snprintf(line, sizeof line, "model               fish quick preset trained here: %d frames (%s), fitted scales %.3f-%.3f",
+                  train.size(), source.c_str(), lo, hi);
+    p.notes.push_back(line);
+  }
+  p.info["model_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Scale check: candidates keep their initial scale (the cascade does not refine it).
+  const auto& init = estimator->options().initial;
+  const double lo = init.scale_min * model.scale(), hi = init.scale_max * model.scale();
+  std::vector<int> outside;
+  for (const auto& f : liex::fish_outside_scale_range(lo, hi)) {
+    outside.push_back(f.id);
+    warn("fish " + std::to_string(f.id) + " (scale " + std::to_string(f.scale) + ", " + (f.id <= 5 ? "train" : "test") +
+         ") is outside the estimator's candidate scales [" + std::to_string(lo) + ", " + std::to_string(hi) +
+         "]: its size can only be estimated at the nearest end of that range");
+  }
+  p.info["candidate_scale_range"] = {lo, hi};
+  p.info["fish_outside_scale_range"] = outside;
+
+  liex::FishPipelineOptions po;
+  po.mode = liex::parse_fish_pipeline_mode(st.fish_pipeline);
+  po.candidates = st.fish_candidates;
+  po.tracker.particles = st.fish_particles;
+  p.info["mode"] = st.fish_pipeline;
+  p.info["K_t"] = st.fish_candidates > 0 ? st.fish_candidates : estimator->options().candidates;
+  if (po.mode == liex::FishPipelineMode::track) p.info["particles"] = st.fish_particles;
+  if (!st.quiet) {
+    const int step = std::max(1, sequences / 20);
+    po.progress = [sequences, step, start = std::chrono::steady_clock::now()](const liex::FishPipelineTotals& t) {
+      if (t.sequences % step != 0 && t.sequences < sequences) return;
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(stderr, "[liex-actions] pipeline: %d/%d sequences, %d frames (%.1f frames/s), %d held\n", t.sequences,
+                   sequences, t.frames, s > 0 ? t.frames / s : 0.0, t.held());
+    };
+  }
+  p.hook = liex::make_fish_pipeline_estimate(std::move(*estimator), po, p.log);
+  return p;
+}
+
+// Prints and returns the pose error of the tracks the classifier sees (and the pipeline's counts).
+nlohmann::ordered_json report_fish_tracks(const liex::FishActionSet& set, const FishPipelineRun* pipe, double seconds,
+                                          int threads) {
+  const liex::FishPipelineSummary sum = liex::summarise_fish_tracks(set, pipe ? pipe->log.get() : nullptr);
+  nlohmann::ordered_json j;
+  if (pipe) {
+    const liex::FishPipelineTotals t = pipe->log->totals();
+    for (const auto& n : pipe->notes) std::printf("%s\n", n.c_str());
+    const double fps = seconds > 0 ? t.frames / seconds : 0.0;
+    const double thread_fps = t.render_seconds + t.estimate_seconds > 0 ? t.frames / (t.render_seconds + t.estimate_seconds) : 0.0;
+    std::printf("pipeline            %s, K_t %d: %d frames of %d sequences in %.1f s (%.1f frames/s, %d threads; per "
+                "thread %.1f frames/s: render %.1f s, estimate %.1f s)\n",
+                pipe->info["mode"].get<std::string>().c_str(), pipe->info["K_t"].get<int>(), t.frames, t.sequences, seconds,
+                fps, threads, thread_fps, t.render_seconds, t.estimate_seconds);
+    std::printf("held frames         %d (%d without the fish in view, %d non-finite estimates) in %d sequences%s\n",
+                t.held(), t.not_visible, t.failed, t.sequences_with_held_frames,
+                pipe->info["mode"] == "track" ? (", " + std::to_string(t.reinitialisations) + " re-initialisations").c_str() : "");
+    j = pipe->info;
+    j["frames"] = t.frames;
+    j["sequences"] = t.sequences;
+    j["seconds"] = seconds;
+    j["fps"] = fps;
+    j["fps_per_thread"] = thread_fps;
+    j["render_thread_seconds"] = t.render_seconds;
+    j["estimate_thread_seconds"] = t.estimate_seconds;
+    j["held_frames"] = t.held();
+    j["not_visible_frames"] = t.not_visible;
+    j["failed_frames"] = t.failed;
+    j["sequences_with_held_frames"] = t.sequences_with_held_frames;
+    j["reinitialisations"] = t.reinitialisations;
+    std::string held = "  held frames by class:";
+    nlohmann::ordered_json jh = nlohmann::ordered_json::object();
+    for (int a = 0; a < liex::fish_action_count; ++a) {
+      const std::string name(liex::fish_action_name(static_cast<liex::FishAction>(a)));
+      held += " " + name + " " + std::to_string(sum.held_by_class[static_cast<std::size_t>(a)]);
+      jh[name] = sum.held_by_class[static_cast<std::size_t>(a)];
+    }
+    std::printf("%s\n", held.c_str());
+    j["held_frames_by_class"] = jh;
+    std::printf("pose error          %.3f mm over the %d frames with their own estimate (held frames left out)\n",
+                sum.estimated.mean_mm(), sum.estimated.frames);
+    j["pose_error_estimated_frames_mm"] = sum.estimated.mean_mm();
+  }
+  std::printf("pose error          %.3f mm mean joint error per frame vs the truth, all frames (train fish %.3f, test fish %.3f)\n",
+              sum.all.mean_mm(), sum.train.mean_mm(), sum.test.mean_mm());
+  std::string classes = "  by class:", fish = "  scale by fish (true → estimated mean [min, max]):";
+  nlohmann::ordered_json jc = nlohmann::ordered_json::object(), jf = nlohmann::ordered_json::array();
+  char buf[160];
+  for (int a = 0; a < liex::fish_action_count; ++a) {
+    const auto& e = sum.by_class[static_cast<std::size_t>(a)];
+    if (e.frames == 0) continue;
+    const std::string name(liex::fish_action_name(static_cast<liex::FishAction>(a)));
+    std::snprintf(buf, sizeof buf, " %s %.2f", name.c_str(), e.mean_mm());
+    classes += buf;
+    jc[name] = e.mean_mm();
+  }
+  for (const auto& f : sum.by_fish) {
+    std::snprintf(buf, sizeof buf, " %d: %.2f → %.3f [%.2f, %.2f]", f.fish, f.true_scale, f.mean_estimated, f.min_estimated,
+                  f.max_estimated);
+    fish += buf;
+    jf.push_back({{"fish", f.fish}, {"true", f.true_scale}, {"mean", f.mean_estimated}, {"min", f.min_estimated},
+                  {"max", f.max_estimated}});
+  }
+  std::printf("%s\n%s\n", classes.c_str(), fish.c_str());
+  j["pose_error_mm"] = sum.all.mean_mm();
+  j["pose_error_train_mm"] = sum.train.mean_mm();
+  j["pose_error_test_mm"] = sum.test.mean_mm();
+  j["pose_error_by_class_mm"] = jc;
+  j["scale_by_fish"] = jf;
+  return j;
+}
+
 // --fish-synthetic: the generated fish action set (liex/action/fish_actions.hpp), ground-truth poses
 // plus tracker noise, fish 1-5 train / 6-7 test; optionally --continuous FRAMES: a long recording of
 // a test fish labelled frame by frame with a sliding window (liex/action/continuous.hpp).
@@ -334,10 +500,13 @@ int run_fish_synthetic(const Settings& st) {
   fo.max_frames = st.fish_max_frames;
   fo.noisy = st.fish_noise == "tracker";
   fo.threads = st.threads;
-  if (st.fish_noise == "pipeline")
-    throw std::invalid_argument("--fish-noise pipeline (render every frame, estimate with a trained fish model) needs the "
-                                "fish estimation pipeline, which is not available yet: plug it into "
-                                "FishActionOptions::estimate (docs/actions.md §10)");
+  std::optional<FishPipelineRun> pipe;
+  if (st.fish_noise == "pipeline") {
+    pipe.emplace(make_fish_pipeline(st, fo.n_train + fo.n_test));
+    fo.estimate = pipe->hook;
+  } else if (!st.fish_model.empty()) {
+    warn("--fish-model is used by --fish-noise pipeline only; ignored");
+  }
   auto t0 = std::chrono::steady_clock::now();
   const liex::FishActionSet set = liex::generate_fish_actions(fo);
   const double gen_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -369,12 +538,13 @@ int run_fish_synthetic(const Settings& st) {
   if (kind == liex::ActionFeatureKind::both) parts.push_back({"joints", desc.lie_dims(), desc.joint_dims()});
 
   std::printf("dataset             synthetic fish actions (seed %llu, %s)\n", static_cast<unsigned long long>(fo.seed),
-              fo.noisy ? "ground truth + tracker noise" : "ground truth");
+              pipe ? "full pipeline: rendered, then estimated" : fo.noisy ? "ground truth + tracker noise" : "ground truth");
   std::printf("sequences           %d (train %d: fish 1-5, test %d: fish 6-7), %d-%d frames\n", all.size(),
               train_all.size(), test_all.size(), shortest, longest);
   std::printf("classes             %zu\n", all.classes.size());
   std::printf("generation time     %.2f s\ndescriptor time     %.2f s\n", gen_seconds, feature_seconds);
   std::printf("R_a                 %d trees, depth %d\n", st.forest.trees, st.forest.max_depth);
+  const nlohmann::ordered_json tracks_json = report_fish_tracks(set, pipe ? &*pipe : nullptr, gen_seconds, st.threads);
 
   nlohmann::ordered_json doc, by = nlohmann::ordered_json::object();
   std::optional<liex::ActionClassifier> lie_model;
@@ -406,6 +576,7 @@ int run_fish_synthetic(const Settings& st) {
   doc["frames_min"] = shortest;
   doc["frames_max"] = longest;
   doc["generation_seconds"] = gen_seconds;
+  doc[pipe ? "pipeline" : "tracks"] = tracks_json;
   doc["feature_seconds"] = feature_seconds;
   doc["forest"] = {{"trees", st.forest.trees}, {"max_depth", st.forest.max_depth}, {"min_samples", st.forest.min_samples},
                    {"candidate_features", st.forest.candidate_features}, {"seed", st.forest.seed}};
@@ -416,7 +587,7 @@ int run_fish_synthetic(const Settings& st) {
     ro.frames = st.continuous;
     ro.seed = mix_recording_seed(fo.seed);
     ro.noisy = fo.noisy;
-    const liex::FishRecording rec = liex::generate_fish_recording(ro);
+    liex::FishRecording rec = liex::generate_fish_recording(ro);
     liex::SlidingWindowOptions wo;
     wo.window = st.window;
     wo.stride = st.stride;
@@ -441,6 +612,31 @@ int run_fish_synthetic(const Settings& st) {
       train_labels.push_back(std::move(r.labels));
       train_fish.push_back(std::to_string(f));
     }
+    if (pipe) {  // the recordings through the pipeline too (one sequence per recording, in parallel)
+      std::vector<liex::PoseTrack<Fish>*> tracks{&rec.track};
+      for (auto& t : train_recs) tracks.push_back(&t);
+      auto seed_of = [&](std::size_t i) { return liex::mix_seed(ro.seed ^ static_cast<std::uint64_t>(i + 1)); };
+      liex::ThreadPool pool(st.threads);
+      pool.parallel_for(0, static_cast<std::ptrdiff_t>(tracks.size()), [&](std::ptrdiff_t i) {
+        const auto k = static_cast<std::size_t>(i);
+        *tracks[k] = pipe->hook(*tracks[k], seed_of(k));
+      });
+      // The recordings are not kept inside the field of view: say how much of each was held.
+      nlohmann::ordered_json held = nlohmann::ordered_json::array();
+      for (std::size_t i = 0; i < tracks.size(); ++i) {
+        const auto r = pipe->log->find(seed_of(i));
+        const int fish_id = i == 0 ? ro.fish : static_cast<int>(i);
+        if (!r) continue;
+        held.push_back({{"fish", fish_id}, {"frames", r->frames}, {"held", r->held()}});
+        std::printf("pipeline recording  fish %d (%s): %d of %d frames held (fish out of view)\n", fish_id,
+                    i == 0 ? "test" : "training", r->held(), r->frames);
+        if (r->held() * 10 > r->frames)
+          warn("the pipeline held " + std::to_string(r->held()) + " of " + std::to_string(r->frames) +
+               " frames of the recording of fish " + std::to_string(fish_id) +
+               ": the fish left the field of view; its labels are not meaningful");
+      }
+      pipe->info["recordings"] = held;
+    }
     t0 = std::chrono::steady_clock::now();
     const liex::ActionFeatureSet windows =
         liex::window_training_set(fish, train_recs, train_labels, all.classes, train_fish, wo);
@@ -458,6 +654,10 @@ int run_fish_synthetic(const Settings& st) {
     cj["min_bout"] = bo.min_bout;
     cj["stitch_gap"] = bo.stitch_gap;
     cj["training_windows"] = windows.size();
+    if (pipe) {
+      cj["pipeline_pose_error_mm"] = liex::fish_track_error(rec.truth, rec.track).mean_mm();
+      cj["pipeline_recordings"] = pipe->info["recordings"];
+    }
     cj["window_training_seconds"] = window_train_seconds;
     auto evaluate = [&](const liex::ActionClassifier& model, const std::string& name, bool primary) {
       const auto t1 = std::chrono::steady_clock::now();
@@ -548,9 +748,16 @@ int main(int argc, char** argv) {
   app.add_flag("--fish-synthetic", st.fish_synthetic,
                "generate the synthetic fish action set (9 classes, 7 fish; train fish 1-5, test 6-7) and evaluate R_a");
   app.add_option("--fish-noise", st.fish_noise, "--fish-synthetic: tracker noise on the ground truth, none, or pipeline "
-                                                "(render + estimate; not available yet)")
+                                                "(render every frame, estimate or track it with a fish estimator)")
       ->check(CLI::IsMember({"tracker", "none", "pipeline"}))
       ->capture_default_str();
+  app.add_option("--fish-model", st.fish_model, "--fish-noise pipeline: a saved fish estimator (liex-fish --out DIR: "
+                                                "DIR/model.liexmodel; default: train one here with the quick preset)");
+  app.add_option("--fish-pipeline", st.fish_pipeline, "--fish-noise pipeline: per-frame estimation or the Lie-X tracker")
+      ->check(CLI::IsMember({"estimate", "track"}))
+      ->capture_default_str();
+  app.add_option("--fish-candidates", st.fish_candidates, "--fish-noise pipeline: K_t (0 = the model's)")->capture_default_str();
+  app.add_option("--fish-particles", st.fish_particles, "--fish-pipeline track: K_r")->capture_default_str();
   app.add_option("--fish-train", st.fish_train, "--fish-synthetic: training sequences")->capture_default_str();
   app.add_option("--fish-test", st.fish_test, "--fish-synthetic: test sequences")->capture_default_str();
   app.add_option("--fish-max-frames", st.fish_max_frames, "--fish-synthetic: longest sequence")->capture_default_str();

@@ -327,6 +327,7 @@ struct FishActionSet {
   std::vector<PoseTrack<FishSkeleton>> tracks;    ///< what the classifier sees (noisy or estimated)
   std::vector<PoseTrack<FishSkeleton>> truth;     ///< the ground-truth poses
   std::vector<FishAction> actions;
+  std::vector<std::uint64_t> estimate_seeds;      ///< the seed each track was given to `estimate`
   int n_train = 0;                                ///< samples [0, n_train) are training sequences
   std::vector<std::string> train_subjects = fish_train_subjects();
 };
@@ -378,6 +379,8 @@ inline FishActionSet generate_fish_actions(const FishActionOptions& o = {}) {
   const std::size_t n = jobs.size();
   set.tracks.resize(n);
   set.truth.resize(n);
+  set.estimate_seeds.resize(n);
+  for (std::size_t k = 0; k < n; ++k) set.estimate_seeds[k] = mix_seed(o.seed ^ mix_seed(k));
   ThreadPool pool(o.threads);
   pool.parallel_for(0, static_cast<std::ptrdiff_t>(n), [&](std::ptrdiff_t i) {
     const auto k = static_cast<std::size_t>(i);
@@ -387,7 +390,7 @@ inline FishActionSet generate_fish_actions(const FishActionOptions& o = {}) {
     const FishControls c = fish_action_controls(job.action, fish, job.frames, rng);
     set.truth[k] = integrate_fish_motion(c, random_tank_state(rng), fish.scale);
     if (o.estimate) {
-      set.tracks[k] = o.estimate(set.truth[k], mix_seed(o.seed ^ mix_seed(k)));
+      set.tracks[k] = o.estimate(set.truth[k], set.estimate_seeds[k]);
     } else {
       set.tracks[k] = set.truth[k];
       if (o.noisy) apply_tracking_noise(set.tracks[k], o.noise, rng);
