@@ -16,6 +16,7 @@ option(LIEX_BUILD_BENCHMARKS "Build the liex Google Benchmark programs" ${LIEX_T
 option(LIEX_WERROR "Treat compiler warnings as errors in liex's own targets" OFF)
 option(LIEX_SANITIZE "Build liex's own targets with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LIEX_INSTALL "Generate the install target" ${LIEX_TOP_LEVEL})
+option(LIEX_WITH_CNN "Build the paper's CNN baseline (examples/baselines, needs LibTorch: apt-get install libtorch-dev)" OFF)
 set(LIEX_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder holding the real datasets (nyu/, bii/, utkinect/, florence3d/); tests skip when absent")
 
@@ -66,6 +67,12 @@ endif()
 target_compile_definitions(liex_dev_flags INTERFACE
   LIEX_DEFAULT_DATA_DIR="${LIEX_DATA_DIR}"
   LIEX_DEFAULT_SKELETON_DIR="${LIEX_SKELETON_DIR_BUILD}")
+
+# The CNN baseline: the only part of the project that uses LibTorch (the header-only library never does).
+if(LIEX_WITH_CNN)
+  find_package(Torch REQUIRED)
+  add_subdirectory(examples/baselines)
+endif()
 
 if(LIEX_BUILD_EXAMPLES)
   add_subdirectory(examples)

@@ -16,6 +16,14 @@ foreach(folder IN LISTS LIEX_TEST_FOLDERS)
     PROPERTIES ENVIRONMENT "LIEX_DATA_DIR=${LIEX_DATA_DIR}")
 endforeach()
 
+# The CNN baseline (examples/baselines, LibTorch): only with LIEX_WITH_CNN.
+if(LIEX_WITH_CNN)
+  add_executable(liex_test_cnn cnn/test_cnn_baseline.cpp)
+  target_include_directories(liex_test_cnn PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(liex_test_cnn PRIVATE liex_cnn_baseline liex::liex liex_dev_flags GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(liex_test_cnn DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120)
+endif()
+
 # Consumer projects: one through find_package against an install prefix, one through add_subdirectory.
 set(consumer_dir ${CMAKE_CURRENT_BINARY_DIR}/consumer)
 add_test(NAME consumer.find_package
@@ -89,7 +97,7 @@ if(LIEX_BUILD_EXAMPLES)
     COMMAND liex-actions --manifest ${actions_dir}/synthetic/manifest.csv --skeleton no_such_skeleton --train-subjects 1)
   set_tests_properties(cli.actions.rejects_unknown_skeleton PROPERTIES WILL_FAIL ON)
   # --fish-synthetic on a reduced set (2 sequences per class and fish, ≤ 48 frames, small forests),
-  # with a 400-frame continuous recording; the CSVs it writes; the not-yet-available pipeline mode.
+  # with a 400-frame continuous recording; the CSVs it writes.
   add_test(NAME cli.actions.fish_synthetic
     COMMAND liex-actions --fish-synthetic --fish-train 90 --fish-test 36 --fish-max-frames 48 --features both
             --trees 10 --depth 10 --min-samples 2 --continuous 400 --quiet
@@ -102,9 +110,17 @@ if(LIEX_BUILD_EXAMPLES)
   add_test(NAME cli.actions.fish_frame_labels_csv COMMAND ${CMAKE_COMMAND} -E cat ${actions_dir}/fish/out/frame_labels.csv)
   set_tests_properties(cli.actions.fish_frame_labels_csv PROPERTIES FIXTURES_REQUIRED actions_fish
     PASS_REGULAR_EXPRESSION "^frame,label,probability,truth\n0,[A-Za-z-]+,[01]\\.[0-9]+,[A-Za-z-]+\n")
-  add_test(NAME cli.actions.fish_rejects_pipeline_mode
-    COMMAND liex-actions --fish-synthetic --fish-noise pipeline --fish-train 18 --fish-test 18 --quiet)
-  set_tests_properties(cli.actions.fish_rejects_pipeline_mode PROPERTIES WILL_FAIL ON)
+  # The full-pipeline mode: a model file that does not exist is refused; a tiny run (9 + 9 sequences of
+  # ≤ 12 frames, rendered and estimated with a fish quick-preset model trained in-process).
+  add_test(NAME cli.actions.fish_pipeline_rejects_missing_model
+    COMMAND liex-actions --fish-synthetic --fish-noise pipeline --fish-model /nonexistent/model.liexmodel
+            --fish-train 9 --fish-test 9 --quiet)
+  set_tests_properties(cli.actions.fish_pipeline_rejects_missing_model PROPERTIES WILL_FAIL ON)
+  add_test(NAME cli.actions.fish_pipeline
+    COMMAND liex-actions --fish-synthetic --fish-noise pipeline --fish-train 9 --fish-test 9 --fish-max-frames 12
+            --features lie --trees 10 --quiet)
+  set_tests_properties(cli.actions.fish_pipeline PROPERTIES
+    PASS_REGULAR_EXPRESSION "pipeline +estimate, K_t 10: [0-9]+ frames of 18 sequences.*pose error +[0-9.]+ mm.*== lie features")
 
   if(EXISTS ${LIEX_DATA_DIR}/florence3d/Florence_dataset_WorldCoordinates.txt)
     add_test(NAME cli.actions.convert_florence3d

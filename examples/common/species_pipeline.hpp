@@ -21,6 +21,9 @@
 
 #include "common/cli.hpp"
 #include "common/report_json.hpp"
+#if LIEX_WITH_CNN
+#include "baselines/cnn_method.hpp"
+#endif
 
 namespace liex_cli {
 
@@ -188,12 +191,27 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
       methods.push_back(&r_rf);
       labels.push_back("RF baseline");
     }
+#if LIEX_WITH_CNN
+    // The CNN baseline on the same frames (docs/cnn-baseline.md).
+    std::optional<liex_cnn::CnnMethodOutcome> cnn;
+    if (c.cnn.run) {
+      cnn = liex_cnn::run_cnn_method(model, train, test, c.cnn, liex::mix_seed(s.seed ^ 0xC22ull), s.quiet, name, eval);
+      methods.push_back(&cnn->result);
+      labels.push_back("CNN baseline");
+    }
+#endif
     for (const auto* m : {&r_single, &r_average, &r_liex}) methods.push_back(m);
     for (const char* l : {"Lie-X w/o multiple initial poses", "Lie-X w/o learned metric", "Lie-X"}) labels.push_back(l);
 
     std::printf("%s, preset %s: %d training frames, %d test frames (%s; %d + %d frames without an object skipped)\n",
                 name.c_str(), s.preset.c_str(), train.size(), test.size(), source.c_str(), train.skipped, test.skipped);
     if (rf) std::printf("training: RF baseline %.1f s\n", rf_seconds);
+#if LIEX_WITH_CNN
+    if (cnn)
+      std::printf("training: CNN baseline %.1f s (%d epochs, input %d², %lld parameters, final training loss %.5f, test loss %.5f)\n",
+                  cnn->seconds, cnn->report.epochs, c.cnn.input, static_cast<long long>(cnn->report.parameters),
+                  cnn->report.train_loss.back(), cnn->report.validation_loss.empty() ? 0.0 : cnn->report.validation_loss.back());
+#endif
     std::printf("training: cascade %.1f s (%d images × K = %d, C = %d), metric %.1f s (%d samples)\n", trep.cascade_seconds,
                 trep.cascade_images, c.training.initial_poses, c.training.cascade.rounds, trep.metric_seconds,
                 trep.metric_samples);
@@ -223,6 +241,21 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
       entry["frac_max_within_mm"] = e["frac_max_within_mm"];
       jm[m->name] = entry;
     }
+#if LIEX_WITH_CNN
+    if (cnn) {
+      auto& e = jm["cnn"];
+      e["epochs"] = cnn->report.epochs;
+      e["training_seconds"] = cnn->seconds;
+      e["final_loss"] = cnn->report.train_loss.back();
+      e["final_test_loss"] = cnn->report.validation_loss.empty() ? 0.0 : cnn->report.validation_loss.back();
+      e["train_loss"] = cnn->report.train_loss;
+      e["test_loss"] = cnn->report.validation_loss;
+      e["parameters"] = {{"input", c.cnn.input}, {"width", c.cnn.width}, {"fc", c.cnn.fc}, {"batch", c.cnn.batch},
+                         {"learning_rate", c.cnn.learning_rate}, {"weight_decay", c.cnn.weight_decay},
+                         {"dropout", c.cnn.dropout}, {"fixed_scale_mm", c.cnn.fixed_scale_mm}, {"threads", c.cnn.threads},
+                         {"weights", cnn->report.parameters}};
+    }
+#endif
     doc["methods"] = jm;
     doc["metric_spearman"] = agreement.spearman;
     doc["metric_spearman_candidates"] = agreement.candidates;
@@ -239,6 +272,9 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
                          {"patch_mm", 2 * c.training.cascade.sampling.half_x},
                          {"seed", s.seed}};
     doc["training_seconds"] = {{"cascade", trep.cascade_seconds}, {"metric", trep.metric_seconds}, {"rf", rf_seconds}};
+#if LIEX_WITH_CNN
+    if (cnn) doc["training_seconds"]["cnn"] = cnn->seconds;
+#endif
 
     if (!s.out.empty()) {
       const std::filesystem::path out = s.out;
@@ -269,12 +305,18 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
       lp::write_candidate_grid(out / "candidates_frame0", model, test.examples[0].view, test.examples[0].truth,
                                ws.candidates, ws.scores);
       liex::save_estimator(out / "model.liexmodel", estimator);
+#if LIEX_WITH_CNN
+      if (cnn) liex::write_svg(out / "cnn_loss.svg", liex_cnn::cnn_loss_plot(name + " (" + s.preset + "): CNN baseline loss", cnn->report));
+#endif
       doc["outputs"] = {{"model", (out / "model.liexmodel").string()},
                         {"cdf", (out / "cdf.svg").string()},
                         {"frame_errors", (out / "frame_errors.csv").string()},
                         {"candidates", (out / "candidates_frame0.svg").string()}};
-      std::printf("wrote %s (model.liexmodel, cdf.svg, frame_errors.csv, overlay_*.png, candidates_frame0.{png,svg,csv})\n",
-                  out.string().c_str());
+#if LIEX_WITH_CNN
+      if (cnn) doc["outputs"]["cnn_loss"] = (out / "cnn_loss.svg").string();
+#endif
+      std::printf("wrote %s (model.liexmodel, cdf.svg, frame_errors.csv, overlay_*.png, candidates_frame0.{png,svg,csv}%s)\n",
+                  out.string().c_str(), doc["outputs"].contains("cnn_loss") ? ", cnn_loss.svg" : "");
     }
     doc["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     if (!s.json.empty()) {

@@ -2,8 +2,9 @@
 // each row's runs of set pixels are joined with the overlapping runs of the row above (4- or
 // 8-connected), components are the union-find roots, and the pixels are labelled run by run. It
 // touches each set pixel a constant number of times and needs no recursion or pixel stack, which
-// matters for noisy depth masks with thousands of speckle components (the flood fill it replaced
-// spent 60 % of a mouse frame's estimation time here). Buffers live in a workspace that callers
+// matters for noisy depth masks with thousands of speckle components (the per-pixel flood fill it
+// replaced took 38 % of a mouse frame's estimation time on a mask holding the whole noisy floor).
+// Buffers live in a workspace that callers
 // keep across frames, so labelling allocates only when the image (or its run count) grows.
 #pragma once
 

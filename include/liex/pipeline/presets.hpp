@@ -43,6 +43,22 @@ struct DataPlan {
   double to_mm = 1.0;                                ///< file units → mm
 };
 
+/// The CNN baseline's size and schedule (examples/baselines, docs/cnn-baseline.md). Plain numbers:
+/// only programs built with LIEX_WITH_CNN use them; the library itself never depends on LibTorch.
+struct CnnParams {
+  bool run = true;              ///< train and evaluate it (when built)
+  int input = 64;               ///< input side (px)
+  int width = 16;               ///< conv1 channels (conv2..5: 3, 6, 4, 4 times as many)
+  int fc = 512;                 ///< hidden units of fc6, fc7
+  int epochs = 50;
+  int batch = 32;
+  double learning_rate = 1e-3;  ///< Adam, cosine-annealed
+  double weight_decay = 1e-4;
+  double dropout = 0.5;
+  double fixed_scale_mm = 0;    ///< target unit: 0 = the crop's width in mm, else this many mm
+  int threads = 1;              ///< LibTorch intra-op threads for training (0 = all cores; 1: see docs/cnn-baseline.md)
+};
+
 struct PipelineConfig {
   render::Species species = render::Species::mouse;
   Preset preset = Preset::quick;
@@ -52,6 +68,7 @@ struct PipelineConfig {
   EstimatorOptions estimator;  ///< K_t and the candidate selection at test time
   baseline::RFBaselineParams rf;  ///< the RF baseline (F1 7 trees, F2 12 trees, depth 20 except in quick)
   bool run_rf = true;
+  CnnParams cnn;  ///< the CNN baseline (programs built with LIEX_WITH_CNN)
 };
 
 namespace preset_detail {
@@ -136,6 +153,17 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
     }
   }
   if (quick) c.training.metric_holdout = 0.25;
+  // The estimator (and its model file) carries the set-up's preprocessing, so a saved model cuts
+  // whole depth frames (liex-estimate, liex-track) exactly as the training views were cut.
+  c.estimator.view = c.view;
+
+  // CNN baseline: the paper fine-tuned AlexNet (224², widths 64·{1,3,6,4,4}, fc 4096) for 50 epochs;
+  // from scratch on a CPU, quick and standard use a smaller input and network: 64² did better than
+  // 96² on the quick mouse and fish sets (docs/cnn-baseline.md).
+  c.cnn.epochs = quick ? 30 : 50;
+  c.cnn.input = paper ? 224 : 64;
+  c.cnn.width = paper ? 64 : 16;
+  c.cnn.fc = paper ? 4096 : 512;
   return c;
 }
 
@@ -144,7 +172,9 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
 /// Keys: K, K_t, C, both_faces (0/1), patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations, train.stride, test.stride,
 /// train.frames, test.frames, and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
 /// with leaf = mean | mode, {cascade,metric}.surface (share of surface-relative tests), rf (0/1:
-/// run the RF baseline) and rf.{f1,f2}.{trees,depth,features}.
+/// run the RF baseline), rf.{f1,f2}.{trees,depth,features}, cnn (0/1: run the CNN baseline where built)
+/// and cnn.{epochs,input,width,fc,batch,lr,wd,dropout,scale,threads} (scale: fixed target unit in mm, 0 = crop
+/// width; threads: LibTorch's, 0 = all cores).
 inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set '" + assignment + "': expected key=value");
@@ -183,6 +213,17 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   else if (key == "train.frames") c.data.train_frames = integer();
   else if (key == "test.frames") c.data.test_frames = integer();
   else if (key == "rf") c.run_rf = integer() != 0;
+  else if (key == "cnn") c.cnn.run = integer() != 0;
+  else if (key == "cnn.epochs") c.cnn.epochs = integer();
+  else if (key == "cnn.input") c.cnn.input = integer();
+  else if (key == "cnn.width") c.cnn.width = integer();
+  else if (key == "cnn.fc") c.cnn.fc = integer();
+  else if (key == "cnn.batch") c.cnn.batch = integer();
+  else if (key == "cnn.lr") c.cnn.learning_rate = number();
+  else if (key == "cnn.wd") c.cnn.weight_decay = number();
+  else if (key == "cnn.dropout") c.cnn.dropout = number();
+  else if (key == "cnn.scale") c.cnn.fixed_scale_mm = number();
+  else if (key == "cnn.threads") c.cnn.threads = integer();
   else if (key.starts_with("rf.f1.") || key.starts_with("rf.f2.")) {
     learn::ForestParams& f = key.starts_with("rf.f1.") ? c.rf.f1 : c.rf.f2;
     const std::string field = key.substr(6);
