@@ -2,7 +2,7 @@
 # Quick start, command 2: build and run the full test suite twice, exactly as CI does:
 #   1. optimised build with -Wall -Wextra -Werror, all tests;
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer build, all tests of the library (the example
-#      programs' command-line tests run in pass 1).
+#      programs' command-line tests and the optional CNN baseline's tests run in pass 1).
 # Pass --no-sanitize to skip the second pass.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,8 +11,11 @@ jobs=$(nproc)
 sanitize=1
 [[ "${1:-}" == "--no-sanitize" ]] && sanitize=0
 
-echo "== liex: Release build, warnings as errors ==" >&2
-cmake -S . -B build-test -DCMAKE_BUILD_TYPE=Release -DLIEX_WERROR=ON >/dev/null
+# The optional CNN baseline (LibTorch) is built and tested in this pass when libtorch-dev is present.
+cnn=OFF
+dpkg-query -W -f='${Status}' libtorch-dev 2>/dev/null | grep -q "install ok installed" && cnn=ON
+echo "== liex: Release build, warnings as errors (CNN baseline: $cnn) ==" >&2
+cmake -S . -B build-test -DCMAKE_BUILD_TYPE=Release -DLIEX_WERROR=ON -DLIEX_WITH_CNN=$cnn >/dev/null
 cmake --build build-test -j "$jobs"
 ctest --test-dir build-test --output-on-failure -j "$jobs" --timeout 1200
 
