@@ -297,15 +297,14 @@ class LieXTracker {
     if ((options_.check_every > 0 || options_.proposal_share > 0.0) && check_ws_.candidates.empty()) {
       check_ws_ = estimator_ws_;  // sized once, so the checks never allocate
       check_ = full_;
+      // Both workspaces swap on a rescue, so both hold the larger of the two candidate counts.
       const auto most = static_cast<std::size_t>(std::max(check_candidates(), estimator_->options().candidates));
-      check_ws_.candidates.reserve(most);
-      check_ws_.scores.reserve(most);
-      check_ws_.visited.reserve(most);
-      check_ws_.anchors.reserve(most * static_cast<std::size_t>(model_.num_joints()));
-      estimator_ws_.candidates.reserve(most);
-      estimator_ws_.scores.reserve(most);
-      estimator_ws_.visited.reserve(most);
-      estimator_ws_.anchors.reserve(most * static_cast<std::size_t>(model_.num_joints()));
+      for (auto* ws : {&check_ws_, &estimator_ws_}) {
+        ws->candidates.reserve(most);
+        ws->scores.reserve(most);
+        ws->visited.reserve(most);
+        ws->anchors.reserve(most * static_cast<std::size_t>(model_.num_joints()));
+      }
       proposal_cdf_.reserve(most);
     }
     seed_from_full();
@@ -339,10 +338,7 @@ class LieXTracker {
     filter_->initialize([&](Particle& out, Rng& rng) {
       const PoseCandidate<M>* from = &seed_pose_;
       if (multi) {
-        const double u = uniform01(rng) * init_cdf_.back();
-        std::size_t k = 0;
-        while (k + 1 < init_cdf_.size() && !(u < init_cdf_[k])) ++k;
-        from = &candidates[k];
+        from = &candidates[index_in_cdf(init_cdf_, uniform01(rng) * init_cdf_.back())];
       }
       out.pose = *from;
       const SE3<S> g = init_motion_.step(base_transform(model_, from->params), rng);

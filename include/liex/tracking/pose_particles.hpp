@@ -73,6 +73,14 @@ struct AnchorScratch<M> {
 
 }  // namespace pose_particles_detail
 
+/// The index k of the first entry of the cumulative weights `cdf` with x < cdf[k] (the last index
+/// when there is none): draws from the weights with x ~ U(0, cdf.back()).
+inline std::size_t index_in_cdf(std::span<const double> cdf, double x) {
+  std::size_t k = 0;
+  while (k + 1 < cdf.size() && !(x < cdf[k])) ++k;
+  return k;
+}
+
 /// Runs the cascade's stages on `c`: all of them (as Cascade::apply) or only the non-base ones.
 template <KinematicModel M, class Learner>
 void apply_cascade_stages(const M& model, const Cascade<M, Learner>& cascade, const DepthView& view,
@@ -119,11 +127,7 @@ struct PoseParticleTransition {
     if (proposal_share > 0.0 && !proposals.empty()) {
       // Fixed draw order: two uniforms first (whether, and which candidate), always drawn.
       const double u = uniform01(rng), v = uniform01(rng) * proposal_cdf.back();
-      if (u < proposal_share) {
-        std::size_t k = 0;
-        while (k + 1 < proposal_cdf.size() && !(v < proposal_cdf[k])) ++k;
-        from = &proposals[k];
-      }
+      if (u < proposal_share) from = &proposals[index_in_cdf(proposal_cdf, v)];
     }
     const PoseCandidate<M>& in = *from;
     out.pose.params = in.params;
