@@ -102,6 +102,40 @@ TEST(RandomForest, IdenticalForOneAndTwoThreads) {
   EXPECT_FALSE(same_nodes(a.forest().nodes(), c.forest().nodes()));
 }
 
+// predict_mean walks up to kLockstep trees together; it must equal the tree-by-tree sum exactly
+// (same leaves, summed in tree order) and count the same nodes, across group boundaries.
+TEST(RandomForest, LockstepWalkEqualsTreeByTreeWalk) {
+  Eigen::MatrixXf x, y;
+  make_regression(600, 5, x, y);
+  const DenseFeatureSpace fs(x);
+  for (int trees : {1, 15, 16, 17, 37}) {
+    liex::learn::ForestParams p;
+    p.trees = trees;
+    p.tree.candidate_features = 3;
+    p.tree.max_depth = 9;
+    p.seed = 40 + static_cast<std::uint64_t>(trees);
+    const auto model = Forest::train(fs, y, p);
+    const auto& forest = model.forest();
+    for (int i = 0; i < 50; ++i) {
+      const Eigen::VectorXf q = x.col(i * 7);
+      const auto eval = DenseFeatureSpace::evaluator(q);
+      float expected[2] = {0, 0};
+      std::size_t expected_nodes = 0, nodes = 0;
+      for (int t = 0; t < forest.num_trees(); ++t) {
+        const float* leaf = forest.leaf_for(t, eval, &expected_nodes);
+        expected[0] += leaf[0];
+        expected[1] += leaf[1];
+      }
+      const float inv = 1.0f / static_cast<float>(trees);
+      float out[2];
+      forest.predict_mean(eval, out, &nodes);
+      EXPECT_EQ(out[0], expected[0] * inv) << trees << " trees, query " << i;
+      EXPECT_EQ(out[1], expected[1] * inv) << trees << " trees, query " << i;
+      EXPECT_EQ(nodes, expected_nodes);
+    }
+  }
+}
+
 TEST(RandomForest, ClassifiesBlobs) {
   liex::Rng rng(4);
   const int n = 1500;

@@ -3,6 +3,8 @@
 // samplers, scalar and dynamic-size states) and its argument checks.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -35,14 +37,26 @@ struct Track {
   bool operator==(const Track&) const = default;  // exact, bit-for-bit comparison of doubles
 };
 
-Track run(const ParticleFilterOptions& options, std::size_t n = 300, int steps = 30) {
+// The same model through the block interface (propagate_block), which must give the same particles.
+struct CvBlockTransition : CvTransition {
+  std::atomic<int>* calls = nullptr;
+  void propagate_block(std::span<const Vec2* const> in, std::span<Vec2* const> out, liex::Rng& rng) const {
+    ++*calls;
+    for (std::size_t i = 0; i < in.size(); ++i) propagate(*in[i], *out[i], rng);
+  }
+};
+static_assert(BlockTransition<CvBlockTransition, Vec2>);
+static_assert(!BlockTransition<CvTransition, Vec2>);
+
+template <class MakeTransition>
+Track run_with(const ParticleFilterOptions& options, MakeTransition make, std::size_t n = 300, int steps = 30) {
   const CvModel model;
   const auto ys = liex_test::simulate_measurements(model, steps, 77);
   ParticleFilter<Vec2> pf(n, options);
   pf.initialize([&](liex::Rng& rng) { return model.sample_prior(rng); });
   Track track;
   for (const double y : ys) {
-    const auto& rep = pf.step(CvTransition{&model}, CvLikelihood{y, model.R});
+    const auto& rep = pf.step(make(model), CvLikelihood{y, model.R});
     track.estimates.push_back(pf.estimate());
     track.ess.push_back(rep.ess);
   }
@@ -50,6 +64,10 @@ Track run(const ParticleFilterOptions& options, std::size_t n = 300, int steps =
   track.final_weights.assign(pf.weights().begin(), pf.weights().end());
   track.log_evidence = pf.log_evidence();
   return track;
+}
+
+Track run(const ParticleFilterOptions& options, std::size_t n = 300, int steps = 30) {
+  return run_with(options, [](const CvModel& m) { return CvTransition{&m}; }, n, steps);
 }
 
 ParticleFilterOptions options_for(ResamplingScheme scheme, double ess_threshold, std::uint64_t seed, int threads) {
@@ -69,6 +87,22 @@ TEST(Determinism, SameSeedGivesIdenticalTrack) {
     const ParticleFilterOptions o = options_for(s, 1.0, 123, 1);
     EXPECT_TRUE(run(o) == run(o)) << to_string(s);
   }
+}
+
+TEST(Determinism, BlockPropagationGivesTheSameTrack) {
+  for (const double threshold : {1.0, 0.5})
+    for (const int threads : {1, 2}) {
+      const ParticleFilterOptions o = options_for(ResamplingScheme::systematic, threshold, 31, threads);
+      std::atomic<int> calls{0};
+      const Track block = run_with(o, [&](const CvModel& m) {
+        CvBlockTransition t;
+        t.model = &m;
+        t.calls = &calls;
+        return t;
+      }, 300);
+      EXPECT_TRUE(block == run(o, 300)) << "threshold " << threshold << ", " << threads << " threads";
+      EXPECT_GT(calls.load(), 0);
+    }
 }
 
 TEST(Determinism, TrackIsIndependentOfThreadCount) {

@@ -11,6 +11,7 @@
 // PoseIndexedFeatureSpace (random forests, random ferns, …).
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <span>
@@ -67,14 +68,37 @@ class Cascade {
   /// Runs every stage on one candidate, then refreshes all joint frames. `visited` counts forest
   /// nodes visited.
   void apply(const M& model, const DepthView& view, PoseCandidate<M>& c, std::size_t* visited = nullptr) const {
-    float r[6];
-    for (const Stage& s : stages_) {
-      if (s.round == 1) c.refresh(model, s.joint);
-      const FeatureAnchor a = c.anchor(s.joint);
-      s.model.predict(PoseFeatureEvaluator{&view, &a}, r, visited);
-      apply_joint_update(model, c, s.joint, r);
+    PoseCandidate<M>* one = &c;
+    apply_batch(model, view, std::span<PoseCandidate<M>* const>(&one, 1), true, visited);
+  }
+
+  /// Candidates handled together by apply_batch.
+  static constexpr int kBatch = 16;
+
+  /// apply() on several candidates, with the same results: each stage predicts for up to kBatch
+  /// candidates at once (learn::predict_many), so their tree walks overlap. `include_base` false
+  /// skips the base joint's stages (the tracker's propagation, whose base moves by Brownian motion).
+  void apply_batch(const M& model, const DepthView& view, std::span<PoseCandidate<M>* const> candidates,
+                   bool include_base, std::size_t* visited = nullptr) const {
+    FeatureAnchor anchors[kBatch];
+    PoseFeatureEvaluator evals[kBatch];
+    float r[kBatch * 6];
+    for (std::size_t first = 0; first < candidates.size(); first += kBatch) {
+      const int n = static_cast<int>(std::min<std::size_t>(kBatch, candidates.size() - first));
+      PoseCandidate<M>* const* cs = candidates.data() + first;
+      for (const Stage& s : stages_) {
+        if (s.joint == 0 && !include_base) continue;
+        for (int i = 0; i < n; ++i) {
+          if (s.round == 1) cs[i]->refresh(model, s.joint);
+          anchors[i] = cs[i]->anchor(s.joint);
+          evals[i] = PoseFeatureEvaluator{&view, &anchors[i]};
+        }
+        learn::predict_many(s.model, n, evals, r, visited);
+        const auto dim = static_cast<std::size_t>(s.model.output_dim());
+        for (int i = 0; i < n; ++i) apply_joint_update(model, *cs[i], s.joint, r + static_cast<std::size_t>(i) * dim);
+      }
+      for (int i = 0; i < n; ++i) cs[i]->refresh_all(model);
     }
-    c.refresh_all(model);
   }
 
   /// Algorithm 2. `instances` hold the K initial poses of every example and are advanced in place

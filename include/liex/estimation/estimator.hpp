@@ -2,7 +2,9 @@
 // and predicted error (paper Algorithm 1), with the paper's two ablations as switches.
 #pragma once
 
+#include <algorithm>
 #include <limits>
+#include <span>
 #include <memory>
 #include <vector>
 
@@ -43,7 +45,8 @@ struct EstimatorWorkspace {
   std::vector<PoseCandidate<M>> candidates;
   std::vector<float> scores;
   std::vector<FeatureAnchor> anchors;  ///< candidates × joints
-  std::vector<std::size_t> visited;
+  std::vector<PoseCandidate<M>*> pointers;  ///< into candidates (the batched cascade's input)
+  std::vector<std::size_t> visited;         ///< per chunk of candidates
 };
 
 template <KinematicModel M, class CascadeLearner, class MetricLearner>
@@ -89,18 +92,29 @@ class PoseEstimator {
     initial_poses(model_, start, k, rng, ws.candidates, options_.initial);
     ws.scores.resize(static_cast<std::size_t>(k));
     ws.anchors.resize(static_cast<std::size_t>(k) * static_cast<std::size_t>(joints));
-    ws.visited.assign(static_cast<std::size_t>(k), 0);
-    const auto run = [&](std::ptrdiff_t i) {
-      auto& c = ws.candidates[static_cast<std::size_t>(i)];
-      auto* visited = &ws.visited[static_cast<std::size_t>(i)];
-      cascade_.apply(model_, view, c, visited);
-      ws.scores[static_cast<std::size_t>(i)] =
-          metric_.predict(model_, view, c, ws.anchors.data() + i * joints, visited);
+    // Candidates are processed in chunks (at most the cascade's batch, and at least one chunk per
+    // thread) whose tree walks overlap; each candidate's result is independent of the chunking.
+    const int threads = std::max(1, options_.threads);
+    int chunks = std::max(threads, (k + CascadeT::kBatch - 1) / CascadeT::kBatch);
+    chunks = std::min(k, (chunks + threads - 1) / threads * threads);
+    const int per = (k + chunks - 1) / chunks;
+    ws.pointers.resize(static_cast<std::size_t>(k));
+    for (int i = 0; i < k; ++i) ws.pointers[static_cast<std::size_t>(i)] = &ws.candidates[static_cast<std::size_t>(i)];
+    ws.visited.assign(static_cast<std::size_t>(chunks), 0);
+    const auto run = [&](std::ptrdiff_t chunk) {
+      const int first = static_cast<int>(chunk) * per, n = std::min(per, k - first);
+      if (n <= 0) return;
+      auto* visited = &ws.visited[static_cast<std::size_t>(chunk)];
+      const std::span<PoseCandidate<M>* const> cs(ws.pointers.data() + first, static_cast<std::size_t>(n));
+      cascade_.apply_batch(model_, view, cs, true, visited);
+      metric_.predict_batch(model_, view, std::span<const PoseCandidate<M>* const>(cs.data(), cs.size()),
+                            ws.anchors.data() + static_cast<std::ptrdiff_t>(first) * joints,
+                            ws.scores.data() + first, visited);
     };
     if (options_.threads > 1) {
-      pool_->parallel_for(0, k, run);
+      pool_->parallel_for(0, chunks, run, 1);
     } else {
-      for (int i = 0; i < k; ++i) run(i);
+      for (int c = 0; c < chunks; ++c) run(c);
     }
     EstimateResult<M> r;
     r.positions = make_joint_array<typename M::Vector3>(model_, M::Vector3::Zero());

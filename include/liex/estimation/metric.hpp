@@ -6,6 +6,7 @@
 // is the frame's confidence.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -85,10 +86,31 @@ class LearnedMetric {
   /// Predicted average joint error (mm) of candidate `c`; `anchors` is scratch of num_joints entries.
   float predict(const M& model, const DepthView& view, const PoseCandidate<M>& c, FeatureAnchor* anchors,
                 std::size_t* visited = nullptr) const {
-    for (int j = 0; j < model.num_joints(); ++j) anchors[j] = c.anchor(j);
+    const PoseCandidate<M>* one = &c;
     float out = 0;
-    model_.predict(PoseFeatureEvaluator{&view, anchors}, &out, visited);
+    predict_batch(model, view, std::span<const PoseCandidate<M>* const>(&one, 1), anchors, &out, visited);
     return out;
+  }
+
+  /// Candidates scored together by predict_batch.
+  static constexpr int kBatch = 16;
+
+  /// predict() for several candidates (the same values), up to kBatch at once so that their tree
+  /// walks overlap (learn::predict_many). `anchors` is scratch of min(n, kBatch) × num_joints
+  /// entries; errors[i] receives candidate i's prediction.
+  void predict_batch(const M& model, const DepthView& view, std::span<const PoseCandidate<M>* const> candidates,
+                     FeatureAnchor* anchors, float* errors, std::size_t* visited = nullptr) const {
+    const int joints = model.num_joints();
+    PoseFeatureEvaluator evals[kBatch];
+    for (std::size_t first = 0; first < candidates.size(); first += kBatch) {
+      const int n = static_cast<int>(std::min<std::size_t>(kBatch, candidates.size() - first));
+      for (int i = 0; i < n; ++i) {
+        FeatureAnchor* a = anchors + static_cast<std::ptrdiff_t>(i) * joints;
+        for (int j = 0; j < joints; ++j) a[j] = candidates[first + static_cast<std::size_t>(i)]->anchor(j);
+        evals[i] = PoseFeatureEvaluator{&view, a};
+      }
+      learn::predict_many(model_, n, evals, errors + first, visited);
+    }
   }
 
   /// Trains on `perturbations_per_image` perturbed truths per example and, when given, on the

@@ -21,6 +21,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <type_traits>
 #include <vector>
@@ -91,15 +92,22 @@ struct DepthView {
   PinholeCamera<float> camera;
 };
 
-/// d_I at the projection of a camera-frame point, or the background constant.
+/// d_I at the projection of a camera-frame point, or the background constant. Branch-free apart
+/// from the empty-image check: whether a read lands on the object is data-dependent and
+/// unpredictable, and this runs at every node of every tree walk.
 inline float depth_at(const DepthImage& image, const PinholeCamera<float>& cam, const Eigen::Vector3f& p) {
-  if (!(p.z() > 1e-3f)) return kBackgroundDepth;
-  const float inv = 1.0f / p.z();
+  if (image.empty()) return kBackgroundDepth;
+  const float z = p.z();
+  const bool in_front = z > 1e-3f;
+  const float inv = 1.0f / (in_front ? z : 1.0f);
   const float uf = cam.fx * p.x() * inv + cam.cx, vf = cam.fy * p.y() * inv + cam.cy;
-  if (!(uf >= 0.0f && vf >= 0.0f && uf < static_cast<float>(image.width()) && vf < static_cast<float>(image.height())))
-    return kBackgroundDepth;
-  const float d = image(static_cast<int>(uf), static_cast<int>(vf));
-  return DepthImage::valid(d) ? d : kBackgroundDepth;
+  const bool inside = in_front & (uf >= 0.0f) & (vf >= 0.0f) & (uf < static_cast<float>(image.width())) &
+                      (vf < static_cast<float>(image.height()));
+  const int u = static_cast<int>(inside ? uf : 0.0f), v = static_cast<int>(inside ? vf : 0.0f);
+  const float d = image.data()[static_cast<std::size_t>(v) * static_cast<std::size_t>(image.width()) + static_cast<std::size_t>(u)];
+  // DepthImage::valid(d) (> 0 and finite), as two comparisons.
+  const bool valid = (d > 0.0f) & (d < std::numeric_limits<float>::infinity());
+  return inside & valid ? d : kBackgroundDepth;
 }
 
 /// φ of one feature for one anchor.

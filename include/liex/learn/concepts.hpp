@@ -7,6 +7,7 @@
 #pragma once
 
 #include <concepts>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <type_traits>
@@ -40,6 +41,19 @@ concept Regressor = requires(const M& m, float* out) {
   { m.output_dim() } -> std::convertible_to<int>;
   m.predict([](const typename M::Feature&) { return 0.0f; }, out);
 };
+
+/// Predicts `n` queries (query q: evals[q], outputs at out + q·output_dim()) through the learner's
+/// predict_batch when it has one (forests walk all the queries' trees in lockstep), else one
+/// predict per query. Either way the values are those of n predict calls.
+template <Regressor M, class Eval>
+void predict_many(const M& m, int n, const Eval* evals, float* out, std::size_t* visited = nullptr) {
+  if constexpr (requires { m.predict_batch(n, evals, out, visited); }) {
+    m.predict_batch(n, evals, out, visited);
+  } else {
+    const auto dim = static_cast<std::size_t>(m.output_dim());
+    for (int q = 0; q < n; ++q) m.predict(evals[q], out + static_cast<std::size_t>(q) * dim, visited);
+  }
+}
 
 /// A regressor that can be trained on any feature space with the same Feature type:
 /// `M::train(fs, labels (output_dim × N), params)`.

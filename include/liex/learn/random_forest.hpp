@@ -93,6 +93,12 @@ class RandomForestRegressor {
   void predict(Eval&& eval, float* out, std::size_t* visited = nullptr) const {
     forest_.predict_mean(eval, out, visited);
   }
+  /// predict for `n` queries at once (query q: evals[q], outputs at out + q·output_dim()); the same
+  /// values as n predict calls, with the trees of all queries walked in lockstep (tree.hpp).
+  template <class Eval>
+  void predict_batch(int n, const Eval* evals, float* out, std::size_t* visited = nullptr) const {
+    forest_.predict_mean_batch(n, evals, out, visited);
+  }
   const FlatForest<Feature>& forest() const { return forest_; }
 
  private:

@@ -53,18 +53,90 @@ class FlatForest {
     }
   }
 
-  /// Mean of the trees' leaf values.
+  /// Mean of the trees' leaf values (see predict_mean_batch for how the trees are walked).
   template <class Eval>
   void predict_mean(Eval&& eval, float* out, std::size_t* visited = nullptr) const {
-    for (int k = 0; k < leaf_size_; ++k) out[k] = 0.0f;
-    for (int t = 0; t < num_trees(); ++t) {
-      const float* leaf = leaf_for(t, eval, visited);
-      for (int k = 0; k < leaf_size_; ++k) out[k] += leaf[k];
-    }
-    const float inv = num_trees() > 0 ? 1.0f / static_cast<float>(num_trees()) : 0.0f;
-    for (int k = 0; k < leaf_size_; ++k) out[k] *= inv;
+    walk_lockstep(1, [&](int, const Feature& f) { return eval(f); }, out, visited);
   }
 
+  /// predict_mean for `n` queries at once: query q is evaluated by evals[q] and writes its
+  /// leaf_size() outputs at out + q·leaf_size(). All (tree, query) walks are made in lockstep, up
+  /// to kLockstep at a time: each round takes one step down every unfinished walk, so the node loads
+  /// of different walks (cache misses in a large forest) are independent and overlap instead of
+  /// forming one long chain of dependent loads. Each query's leaves are summed in tree order, so the
+  /// result is bit-identical to walking the trees one by one.
+  template <class Eval>
+  void predict_mean_batch(int n, const Eval* evals, float* out, std::size_t* visited = nullptr) const {
+    walk_lockstep(n, [&](int q, const Feature& f) { return evals[q](f); }, out, visited);
+  }
+
+  /// Walks processed together.
+  static constexpr int kLockstep = 32;
+
+ private:
+  // Asks for node n's cache lines ahead of its visit in the next round: the feature tests'
+  // data-dependent branches mispredict often, and each misprediction would cancel the loads the
+  // processor had started on its own.
+  void prefetch(std::int32_t n) const {
+#if defined(__GNUC__)
+    const char* p = reinterpret_cast<const char*>(nodes_.data() + n);
+    __builtin_prefetch(p);
+    __builtin_prefetch(p + sizeof(Node) - 1);
+#else
+    (void)n;
+#endif
+  }
+
+  template <class EvalAt>
+  void walk_lockstep(int queries, EvalAt&& eval_at, float* out, std::size_t* visited) const {
+    const auto ls = static_cast<std::size_t>(leaf_size_);
+    for (std::size_t k = 0; k < static_cast<std::size_t>(queries) * ls; ++k) out[k] = 0.0f;
+    const int trees = num_trees();
+    // Walk w visits tree w / queries with query w % queries: tree-major, so summing each group's
+    // leaves in walk order adds every query's trees in ascending order.
+    const long walks = static_cast<long>(trees) * queries;
+    std::int32_t at[kLockstep];     // node of each unfinished walk (the first `open` slots)
+    int walk[kLockstep];            // which walk of the group a slot holds
+    const float* leaf[kLockstep];   // leaf reached by walk i of the group
+    int query[kLockstep];           // query of walk i of the group
+    std::size_t steps = 0;
+    for (long first = 0; first < walks; first += kLockstep) {
+      const int n = walks - first < kLockstep ? static_cast<int>(walks - first) : kLockstep;
+      for (int i = 0; i < n; ++i) {
+        at[i] = roots_[static_cast<std::size_t>((first + i) / queries)];
+        prefetch(at[i]);
+        walk[i] = i;
+        query[i] = static_cast<int>((first + i) % queries);
+      }
+      // One step down every unfinished walk per round; a finished walk's slot takes the last one's.
+      for (int open = n; open > 0;) {
+        for (int i = 0; i < open;) {
+          const Node& node = nodes_[static_cast<std::size_t>(at[i])];
+          ++steps;
+          if (node.child < 0) {
+            leaf[walk[i]] = leaves_.data() + static_cast<std::size_t>(node.leaf()) * ls;
+            --open;
+            at[i] = at[open];
+            walk[i] = walk[open];
+          } else {
+            // Left (child) when φ > ε, else right (child + 1), without a branch.
+            at[i] = node.child + static_cast<std::int32_t>(!(static_cast<float>(eval_at(query[walk[i]], node.feature)) > node.threshold));
+            prefetch(at[i]);
+            ++i;
+          }
+        }
+      }
+      for (int i = 0; i < n; ++i) {
+        float* o = out + static_cast<std::size_t>(query[i]) * ls;
+        for (std::size_t k = 0; k < ls; ++k) o[k] += leaf[i][k];
+      }
+    }
+    if (visited) *visited += steps;
+    const float inv = trees > 0 ? 1.0f / static_cast<float>(trees) : 0.0f;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(queries) * ls; ++k) out[k] *= inv;
+  }
+
+ public:
   /// Appends a tree given in local numbering (children and leaves relative to this tree).
   void append_tree(const std::vector<Node>& nodes, const std::vector<float>& leaves) {
     if (leaf_size_ <= 0 || leaves.size() % static_cast<std::size_t>(leaf_size_) != 0)

@@ -31,6 +31,16 @@ concept Transition =
       { t.propagate(in, rng) } -> std::convertible_to<State>;
     };
 
+/// A Transition that can also propagate several particles in one call, `out[i]` from `in[i]`,
+/// drawing from `rng` exactly as propagate would for in[0], in[1], … in turn (so both paths give
+/// the same particles); the filter then uses it, in chunks of a block's particles. Lets a model
+/// overlap the work of several particles (the Lie-X tracker walks their trees in lockstep).
+template <class T, class State>
+concept BlockTransition =
+    Transition<T, State> && requires(const T& t, std::span<const State* const> in, std::span<State* const> out, Rng& rng) {
+      t.propagate_block(in, out, rng);
+    };
+
 /// log p(y_t | x_t) up to an additive constant shared by all particles (include the constant if
 /// the filter's log-evidence is wanted). −inf marks an impossible particle; NaN is treated as −inf.
 template <class L, class State>

@@ -303,6 +303,7 @@ class LieXTracker {
         ws->candidates.reserve(most);
         ws->scores.reserve(most);
         ws->visited.reserve(most);
+        ws->pointers.reserve(most);
         ws->anchors.reserve(most * static_cast<std::size_t>(model_.num_joints()));
       }
       proposal_cdf_.reserve(most);

@@ -193,9 +193,27 @@ class ParticleFilter {
     }
     const double uniform_log_w = uniform_log_weight();
 
-    // (2) Propagate and (3) score, fused per block so each particle is touched once.
+    // (2) Propagate and (3) score, fused per block so each particle is touched once. A transition
+    // with propagate_block gets the block's live particles in chunks (in index order, so the draws
+    // are the same as one by one).
     for_each_block([&](std::size_t b, std::size_t begin, std::size_t end) {
       Rng& rng = streams_[b];
+      [[maybe_unused]] const State* from[kChunk];
+      [[maybe_unused]] State* to[kChunk];
+      [[maybe_unused]] std::size_t index[kChunk];
+      [[maybe_unused]] std::size_t pending = 0;
+      const auto score = [&](std::size_t i) {
+        const double prior = report.resampled ? uniform_log_w : log_w_[ancestors_[i]];
+        const double ll = static_cast<double>(likelihood.log_likelihood(next_[i]));
+        next_log_w_[i] = std::isnan(ll) ? kNegInf : prior + ll;
+      };
+      [[maybe_unused]] const auto flush = [&]() {
+        if constexpr (BlockTransition<T, State>) {
+          transition.propagate_block(std::span<const State* const>(from, pending), std::span<State* const>(to, pending), rng);
+          for (std::size_t k = 0; k < pending; ++k) score(index[k]);
+          pending = 0;
+        }
+      };
       for (std::size_t i = begin; i < end; ++i) {
         const std::size_t a = ancestors_[i];
         const double prior = report.resampled ? uniform_log_w : log_w_[a];
@@ -205,13 +223,20 @@ class ParticleFilter {
           next_log_w_[i] = kNegInf;
           continue;
         }
-        if constexpr (requires { transition.propagate(particles_[a], next_[i], rng); })
-          transition.propagate(particles_[a], next_[i], rng);
-        else
-          next_[i] = transition.propagate(particles_[a], rng);
-        const double ll = static_cast<double>(likelihood.log_likelihood(next_[i]));
-        next_log_w_[i] = std::isnan(ll) ? kNegInf : prior + ll;
+        if constexpr (BlockTransition<T, State>) {
+          from[pending] = &particles_[a];
+          to[pending] = &next_[i];
+          index[pending] = i;
+          if (++pending == kChunk) flush();
+        } else {
+          if constexpr (requires { transition.propagate(particles_[a], next_[i], rng); })
+            transition.propagate(particles_[a], next_[i], rng);
+          else
+            next_[i] = transition.propagate(particles_[a], rng);
+          score(i);
+        }
       }
+      flush();
     });
 
     // (3) Normalise (serially, in index order: deterministic for any thread count).
@@ -278,6 +303,7 @@ class ParticleFilter {
 
  private:
   static constexpr std::uint64_t kResampleStream = ~std::uint64_t{0};
+  static constexpr std::size_t kChunk = 16;  ///< particles per propagate_block call (at most)
 
   double uniform_log_weight() const { return -std::log(static_cast<double>(n_)); }
 

@@ -22,6 +22,7 @@
 // is a stack array); runtime skeletons use one thread_local scratch vector per thread.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -50,22 +51,23 @@ enum class JointStart {
 
 namespace pose_particles_detail {
 
-/// Scratch of num_joints feature anchors for the metric: on the stack for compile-time skeletons.
-template <KinematicModel M>
+/// Scratch of `Batch` × num_joints feature anchors for the metric: on the stack for compile-time
+/// skeletons, one thread_local buffer per thread for runtime ones.
+template <KinematicModel M, int Batch>
 struct AnchorScratch {
-  std::array<FeatureAnchor, static_cast<std::size_t>(M::compile_time_joints >= 0 ? M::compile_time_joints : 1)> a;
+  std::array<FeatureAnchor, static_cast<std::size_t>(Batch * (M::compile_time_joints >= 0 ? M::compile_time_joints : 1))> a;
   explicit AnchorScratch(const M&) {}
   FeatureAnchor* data() { return a.data(); }
 };
 
-template <KinematicModel M>
+template <KinematicModel M, int Batch>
   requires(M::compile_time_joints < 0)
-struct AnchorScratch<M> {
+struct AnchorScratch<M, Batch> {
   FeatureAnchor* p;
   explicit AnchorScratch(const M& model) {
     thread_local std::vector<FeatureAnchor> buffer;
-    if (buffer.size() < static_cast<std::size_t>(model.num_joints()))
-      buffer.resize(static_cast<std::size_t>(model.num_joints()));
+    const auto need = static_cast<std::size_t>(Batch) * static_cast<std::size_t>(model.num_joints());
+    if (buffer.size() < need) buffer.resize(need);
     p = buffer.data();
   }
   FeatureAnchor* data() { return p; }
@@ -79,21 +81,6 @@ inline std::size_t index_in_cdf(std::span<const double> cdf, double x) {
   std::size_t k = 0;
   while (k + 1 < cdf.size() && !(x < cdf[k])) ++k;
   return k;
-}
-
-/// Runs the cascade's stages on `c`: all of them (as Cascade::apply) or only the non-base ones.
-template <KinematicModel M, class Learner>
-void apply_cascade_stages(const M& model, const Cascade<M, Learner>& cascade, const DepthView& view,
-                          PoseCandidate<M>& c, bool include_base) {
-  float r[6];
-  for (const auto& s : cascade.stages()) {
-    if (s.joint == 0 && !include_base) continue;
-    if (s.round == 1) c.refresh(model, s.joint);
-    const FeatureAnchor a = c.anchor(s.joint);
-    s.model.predict(PoseFeatureEvaluator{&view, &a}, r);
-    apply_joint_update(model, c, s.joint, r);
-  }
-  c.refresh_all(model);
 }
 
 /// Sets every non-base joint parameter to zero (the home pose of the limbs).
@@ -122,7 +109,26 @@ struct PoseParticleTransition {
   std::span<const double> proposal_cdf{};
   double proposal_share = 0.0;
 
+  /// Particles propagated together by propagate_block (their tree walks overlap).
+  static constexpr int kBatch = 16;
+
   void propagate(const PoseParticle<M>& previous, PoseParticle<M>& out, Rng& rng) const {
+    start(previous, out, rng);
+    PoseParticle<M>* one = &out;
+    finish(std::span<PoseParticle<M>* const>(&one, 1));
+  }
+
+  /// propagate() for several particles, with the same draws in the same order and the same results:
+  /// first every particle's random step, then the cascade and the metric for all of them together.
+  void propagate_block(std::span<const PoseParticle<M>* const> in, std::span<PoseParticle<M>* const> out,
+                       Rng& rng) const {
+    for (std::size_t i = 0; i < in.size(); ++i) start(*in[i], *out[i], rng);
+    finish(out);
+  }
+
+ private:
+  // The random part: proposal choice, the base's Brownian step, the scale step.
+  void start(const PoseParticle<M>& previous, PoseParticle<M>& out, Rng& rng) const {
     const PoseCandidate<M>* from = &previous.pose;
     if (proposal_share > 0.0 && !proposals.empty()) {
       // Fixed draw order: two uniforms first (whether, and which candidate), always drawn.
@@ -139,9 +145,21 @@ struct PoseParticleTransition {
     set_base_transform(*model, out.pose.params, g);
     if (scale_sigma > 0.0) out.pose.scale = in.scale * static_cast<S>(std::exp(scale_sigma * z));
     out.pose.refresh_all(*model);
-    apply_cascade_stages(*model, *cascade, *view, out.pose, cascade_base);
-    pose_particles_detail::AnchorScratch<M> anchors(*model);
-    out.error_mm = metric->predict(*model, *view, out.pose, anchors.data());
+  }
+
+  // The deterministic part: the cascade's stages (without the base's unless cascade_base), then m.
+  void finish(std::span<PoseParticle<M>* const> out) const {
+    PoseCandidate<M>* poses[kBatch];
+    const PoseCandidate<M>* scored[kBatch];
+    float errors[kBatch];
+    pose_particles_detail::AnchorScratch<M, kBatch> anchors(*model);
+    for (std::size_t first = 0; first < out.size(); first += kBatch) {
+      const std::size_t n = std::min<std::size_t>(kBatch, out.size() - first);
+      for (std::size_t i = 0; i < n; ++i) scored[i] = poses[i] = &out[first + i]->pose;
+      cascade->apply_batch(*model, *view, std::span<PoseCandidate<M>* const>(poses, n), cascade_base);
+      metric->predict_batch(*model, *view, std::span<const PoseCandidate<M>* const>(scored, n), anchors.data(), errors);
+      for (std::size_t i = 0; i < n; ++i) out[first + i]->error_mm = errors[i];
+    }
   }
 };
 
