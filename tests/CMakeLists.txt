@@ -221,4 +221,12 @@ if(LIEX_BUILD_EXAMPLES)
   set_tests_properties(cli.species.rejects_missing_test_file PROPERTIES WILL_FAIL ON)
   add_test(NAME cli.species.rejects_bad_override COMMAND liex-hand --preset quick --set metric.trees=many)
   set_tests_properties(cli.species.rejects_bad_override PROPERTIES WILL_FAIL ON)
+  # --set liex=0: the baselines only (no Lie-X rows, no model file).
+  add_test(NAME cli.species.baselines_only
+    COMMAND liex-fish --preset quick --quiet --threads 2 --set liex=0 --set cnn=0 --set train.stride=9 --set test.stride=9
+            --json ${species_dir}/fish_baselines.json)
+  set_tests_properties(cli.species.baselines_only PROPERTIES ENVIRONMENT LIEX_DATA_DIR=${LIEX_DATA_DIR}
+    PASS_REGULAR_EXPRESSION "RF baseline +[0-9.]+" FAIL_REGULAR_EXPRESSION "Lie-X|Spearman")
+  add_test(NAME cli.species.rejects_no_method COMMAND liex-fish --preset quick --quiet --set liex=0 --set rf=0 --set cnn=0)
+  set_tests_properties(cli.species.rejects_no_method PROPERTIES WILL_FAIL ON)
 endif()

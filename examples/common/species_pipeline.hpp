@@ -130,6 +130,11 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     lp::PipelineConfig c = lp::make_config(species, lp::parse_preset(s.preset));
     for (const auto& o : s.overrides) lp::apply_override(c, o);
     if (s.candidates > 0) c.estimator.candidates = s.candidates;
+    bool any_method = c.run_liex || c.run_rf;
+#if LIEX_WITH_CNN
+    any_method = any_method || c.cnn.run;
+#endif
+    if (!any_method) throw std::invalid_argument("nothing to run: --set liex=0 leaves no method (enable rf or cnn)");
     c.training.threads = s.threads;
     c.training.seed = s.seed;
     c.training.quiet = s.quiet;
@@ -153,7 +158,9 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     if (train.size() == 0 || test.size() == 0) throw std::runtime_error("no usable rendered frames (object never visible)");
 
     lp::TrainingReport trep;
-    auto estimator = lp::train_lie_x(model, train, c.training, c.estimator, &trep);
+    using Estimator = decltype(lp::train_lie_x(model, train, c.training, c.estimator, &trep));
+    std::optional<Estimator> estimator;  // absent with --set liex=0 (the baselines only)
+    if (c.run_liex) estimator.emplace(lp::train_lie_x(model, train, c.training, c.estimator, &trep));
 
     // The RF baseline on the same frames.
     std::optional<liex::baseline::RFBaseline<M>> rf;
@@ -174,11 +181,13 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     single.candidates = 1;
     auto average = c.estimator;
     average.selection = liex::CandidateSelection::average;
-    const auto r_single = lp::run_lie_x("liex_single_init", estimator, single, test, test_seed, eval);
-    const auto r_average = lp::run_lie_x("liex_no_metric", estimator, average, test, test_seed, eval);
+    lp::MethodResult r_single, r_average, r_liex, r_rf;
     lp::MetricAgreement agreement;
-    const auto r_liex = lp::run_lie_x("liex", estimator, c.estimator, test, test_seed, eval, &agreement);
-    lp::MethodResult r_rf;
+    if (estimator) {
+      r_single = lp::run_lie_x("liex_single_init", *estimator, single, test, test_seed, eval);
+      r_average = lp::run_lie_x("liex_no_metric", *estimator, average, test, test_seed, eval);
+      r_liex = lp::run_lie_x("liex", *estimator, c.estimator, test, test_seed, eval, &agreement);
+    }
     std::vector<const lp::MethodResult*> methods;
     std::vector<std::string> labels;
     if (rf) {
@@ -200,8 +209,10 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
       labels.push_back("CNN baseline");
     }
 #endif
-    for (const auto* m : {&r_single, &r_average, &r_liex}) methods.push_back(m);
-    for (const char* l : {"Lie-X w/o multiple initial poses", "Lie-X w/o learned metric", "Lie-X"}) labels.push_back(l);
+    if (estimator) {
+      for (const auto* m : {&r_single, &r_average, &r_liex}) methods.push_back(m);
+      for (const char* l : {"Lie-X w/o multiple initial poses", "Lie-X w/o learned metric", "Lie-X"}) labels.push_back(l);
+    }
 
     std::printf("%s, preset %s: %d training frames, %d test frames (%s; %d + %d frames without an object skipped)\n",
                 name.c_str(), s.preset.c_str(), train.size(), test.size(), source.c_str(), train.skipped, test.skipped);
@@ -212,17 +223,19 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
                   cnn->seconds, cnn->report.epochs, c.cnn.input, static_cast<long long>(cnn->report.parameters),
                   cnn->report.train_loss.back(), cnn->report.validation_loss.empty() ? 0.0 : cnn->report.validation_loss.back());
 #endif
-    std::printf("training: cascade %.1f s (%d images × K = %d, C = %d), metric %.1f s (%d samples)\n", trep.cascade_seconds,
-                trep.cascade_images, c.training.initial_poses, c.training.cascade.rounds, trep.metric_seconds,
-                trep.metric_samples);
+    if (estimator)
+      std::printf("training: cascade %.1f s (%d images × K = %d, C = %d), metric %.1f s (%d samples)\n", trep.cascade_seconds,
+                  trep.cascade_images, c.training.initial_poses, c.training.cascade.rounds, trep.metric_seconds,
+                  trep.metric_samples);
     std::printf("%-36s %14s %10s %14s\n", "method", "mean error mm", "fps (1 thr)", "nodes/frame");
     for (std::size_t i = 0; i < methods.size(); ++i)
       std::printf("%-36s %14.3f %10.1f %14.0f\n", labels[i].c_str(), methods[i]->errors.mean_joint_error_mm, methods[i]->fps,
                   methods[i]->nodes_per_frame);
-    std::printf("K_t = %d; learned metric vs true error of %d test candidates: Spearman %.3f (within frames %.3f); "
-                "best candidate in hindsight %.3f mm\n",
-                c.estimator.candidates, agreement.candidates, agreement.spearman, agreement.within_frame_spearman,
-                agreement.oracle_error_mm);
+    if (estimator)
+      std::printf("K_t = %d; learned metric vs true error of %d test candidates: Spearman %.3f (within frames %.3f); "
+                  "best candidate in hindsight %.3f mm\n",
+                  c.estimator.candidates, agreement.candidates, agreement.spearman, agreement.within_frame_spearman,
+                  agreement.oracle_error_mm);
 
     nlohmann::ordered_json doc;
     doc["species"] = name;
@@ -257,10 +270,12 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     }
 #endif
     doc["methods"] = jm;
-    doc["metric_spearman"] = agreement.spearman;
-    doc["metric_spearman_candidates"] = agreement.candidates;
-    doc["metric_spearman_within_frame"] = agreement.within_frame_spearman;
-    doc["oracle_candidate_mm"] = agreement.oracle_error_mm;
+    if (estimator) {
+      doc["metric_spearman"] = agreement.spearman;
+      doc["metric_spearman_candidates"] = agreement.candidates;
+      doc["metric_spearman_within_frame"] = agreement.within_frame_spearman;
+      doc["oracle_candidate_mm"] = agreement.oracle_error_mm;
+    }
     doc["parameters"] = {{"K", c.training.initial_poses},
                          {"K_t", c.estimator.candidates},
                          {"C", c.training.cascade.rounds},
@@ -271,7 +286,10 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
                          {"metric_depth", c.training.metric_forest.tree.max_depth},
                          {"patch_mm", 2 * c.training.cascade.sampling.half_x},
                          {"seed", s.seed}};
-    doc["training_seconds"] = {{"cascade", trep.cascade_seconds}, {"metric", trep.metric_seconds}, {"rf", rf_seconds}};
+    if (estimator)
+      doc["training_seconds"] = {{"cascade", trep.cascade_seconds}, {"metric", trep.metric_seconds}, {"rf", rf_seconds}};
+    else
+      doc["training_seconds"] = {{"rf", rf_seconds}};
 #if LIEX_WITH_CNN
     if (cnn) doc["training_seconds"]["cnn"] = cnn->seconds;
 #endif
@@ -282,7 +300,7 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
       liex::write_svg(out / "cdf.svg", lp::cdf_plot(name + " (" + s.preset + "): cumulative mean joint error", methods));
       write_frame_errors(out / "frame_errors.csv", methods, test.origin);
       // Overlays of the first test frames: truth green, Lie-X yellow.
-      for (std::size_t f = 0; f < test.full_frames.size() && f < static_cast<std::size_t>(test.size()); ++f) {
+      for (std::size_t f = 0; estimator && f < test.full_frames.size() && f < static_cast<std::size_t>(test.size()); ++f) {
         auto truth = liex::make_joint_array<typename M::Vector3>(model, M::Vector3::Zero());
         auto est = truth;
         for (int j = 0; j < model.num_joints(); ++j) {
@@ -295,28 +313,33 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
                             lp::skeleton_overlay(model, test.full_frames[f], setup.camera, box,
                                                  {{truth, liex::colours::green}, {est, liex::colours::yellow}}, zoom));
       }
-      // The K_t candidates of test frame 0 with learned and true scores.
-      liex::EstimatorWorkspace<M> ws;
-      liex::Rng rng = liex::make_stream(test_seed, 0);
-      auto o = c.estimator;
-      o.threads = 1;
-      estimator.set_options(o);
-      estimator.estimate_view(test.examples[0].view, test.starts[0], rng, ws);
-      lp::write_candidate_grid(out / "candidates_frame0", model, test.examples[0].view, test.examples[0].truth,
-                               ws.candidates, ws.scores);
-      liex::save_estimator(out / "model.liexmodel", estimator);
+      doc["outputs"] = {{"cdf", (out / "cdf.svg").string()}, {"frame_errors", (out / "frame_errors.csv").string()}};
+      if (estimator) {
+        // The K_t candidates of test frame 0 with learned and true scores.
+        liex::EstimatorWorkspace<M> ws;
+        liex::Rng rng = liex::make_stream(test_seed, 0);
+        auto o = c.estimator;
+        o.threads = 1;
+        estimator->set_options(o);
+        estimator->estimate_view(test.examples[0].view, test.starts[0], rng, ws);
+        lp::write_candidate_grid(out / "candidates_frame0", model, test.examples[0].view, test.examples[0].truth,
+                                 ws.candidates, ws.scores);
+        liex::save_estimator(out / "model.liexmodel", *estimator);
+        doc["outputs"] = {{"model", (out / "model.liexmodel").string()},
+                          {"cdf", (out / "cdf.svg").string()},
+                          {"frame_errors", (out / "frame_errors.csv").string()},
+                          {"candidates", (out / "candidates_frame0.svg").string()}};
+      }
 #if LIEX_WITH_CNN
       if (cnn) liex::write_svg(out / "cnn_loss.svg", liex_cnn::cnn_loss_plot(name + " (" + s.preset + "): CNN baseline loss", cnn->report));
 #endif
-      doc["outputs"] = {{"model", (out / "model.liexmodel").string()},
-                        {"cdf", (out / "cdf.svg").string()},
-                        {"frame_errors", (out / "frame_errors.csv").string()},
-                        {"candidates", (out / "candidates_frame0.svg").string()}};
 #if LIEX_WITH_CNN
       if (cnn) doc["outputs"]["cnn_loss"] = (out / "cnn_loss.svg").string();
 #endif
-      std::printf("wrote %s (model.liexmodel, cdf.svg, frame_errors.csv, overlay_*.png, candidates_frame0.{png,svg,csv}%s)\n",
-                  out.string().c_str(), doc["outputs"].contains("cnn_loss") ? ", cnn_loss.svg" : "");
+      std::printf("wrote %s (%scdf.svg, frame_errors.csv%s%s)\n", out.string().c_str(),
+                  estimator ? "model.liexmodel, " : "",
+                  estimator ? ", overlay_*.png, candidates_frame0.{png,svg,csv}" : "",
+                  doc["outputs"].contains("cnn_loss") ? ", cnn_loss.svg" : "");
     }
     doc["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     if (!s.json.empty()) {

@@ -68,6 +68,7 @@ struct PipelineConfig {
   EstimatorOptions estimator;  ///< K_t and the candidate selection at test time
   baseline::RFBaselineParams rf;  ///< the RF baseline (F1 7 trees, F2 12 trees, depth 20 except in quick)
   bool run_rf = true;
+  bool run_liex = true;  ///< false: the baselines only (no Lie-X training, rows or model file)
   CnnParams cnn;  ///< the CNN baseline (programs built with LIEX_WITH_CNN)
 };
 
@@ -172,7 +173,7 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
 /// Keys: K, K_t, C, both_faces (0/1), patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations, train.stride, test.stride,
 /// train.frames, test.frames, and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
 /// with leaf = mean | mode, {cascade,metric}.surface (share of surface-relative tests), rf (0/1:
-/// run the RF baseline), rf.{f1,f2}.{trees,depth,features}, cnn (0/1: run the CNN baseline where built)
+/// run the RF baseline), liex (0/1: 0 runs the baselines only), rf.{f1,f2}.{trees,depth,features}, cnn (0/1: run the CNN baseline where built)
 /// and cnn.{epochs,input,width,fc,batch,lr,wd,dropout,scale,threads} (scale: fixed target unit in mm, 0 = crop
 /// width; threads: LibTorch's, 0 = all cores).
 inline void apply_override(PipelineConfig& c, const std::string& assignment) {
@@ -213,6 +214,7 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   else if (key == "train.frames") c.data.train_frames = integer();
   else if (key == "test.frames") c.data.test_frames = integer();
   else if (key == "rf") c.run_rf = integer() != 0;
+  else if (key == "liex") c.run_liex = integer() != 0;
   else if (key == "cnn") c.cnn.run = integer() != 0;
   else if (key == "cnn.epochs") c.cnn.epochs = integer();
   else if (key == "cnn.input") c.cnn.input = integer();
