@@ -19,6 +19,8 @@
 // (0, the default, gives the paper's features only).
 #pragma once
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -94,20 +96,27 @@ struct DepthView {
 
 /// d_I at the projection of a camera-frame point, or the background constant. Branch-free apart
 /// from the empty-image check: whether a read lands on the object is data-dependent and
-/// unpredictable, and this runs at every node of every tree walk.
+/// unpredictable, and this runs at every node of every tree walk. (The tests are combined as
+/// integers and the result selected by a bit mask: the compiler turns combined bools back into
+/// branches.) The values are exactly those of the plain form: a point at z ≤ 1e-3, outside the
+/// image or on an invalid pixel reads the background.
 inline float depth_at(const DepthImage& image, const PinholeCamera<float>& cam, const Eigen::Vector3f& p) {
   if (image.empty()) return kBackgroundDepth;
   const float z = p.z();
-  const bool in_front = z > 1e-3f;
-  const float inv = 1.0f / (in_front ? z : 1.0f);
+  const float inv = 1.0f / std::max(z, 1e-3f);  // z itself wherever the read can count
   const float uf = cam.fx * p.x() * inv + cam.cx, vf = cam.fy * p.y() * inv + cam.cy;
-  const bool inside = in_front & (uf >= 0.0f) & (vf >= 0.0f) & (uf < static_cast<float>(image.width())) &
-                      (vf < static_cast<float>(image.height()));
-  const int u = static_cast<int>(inside ? uf : 0.0f), v = static_cast<int>(inside ? vf : 0.0f);
+  const float w = static_cast<float>(image.width()), h = static_cast<float>(image.height());
+  const int inside = static_cast<int>(z > 1e-3f) & static_cast<int>(uf >= 0.0f) & static_cast<int>(vf >= 0.0f) &
+                     static_cast<int>(uf < w) & static_cast<int>(vf < h);
+  // Clamped into the image (NaN → 0) so that the conversion and the read are always defined.
+  const int u = static_cast<int>(std::min(w - 1.0f, std::max(0.0f, uf)));
+  const int v = static_cast<int>(std::min(h - 1.0f, std::max(0.0f, vf)));
   const float d = image.data()[static_cast<std::size_t>(v) * static_cast<std::size_t>(image.width()) + static_cast<std::size_t>(u)];
-  // DepthImage::valid(d) (> 0 and finite), as two comparisons.
-  const bool valid = (d > 0.0f) & (d < std::numeric_limits<float>::infinity());
-  return inside & valid ? d : kBackgroundDepth;
+  // DepthImage::valid(d): > 0 and finite.
+  const int use = inside & static_cast<int>(d > 0.0f) & static_cast<int>(d < std::numeric_limits<float>::infinity());
+  const std::uint32_t mask = 0u - static_cast<std::uint32_t>(use);
+  return std::bit_cast<float>((std::bit_cast<std::uint32_t>(d) & mask) |
+                              (std::bit_cast<std::uint32_t>(kBackgroundDepth) & ~mask));
 }
 
 /// φ of one feature for one anchor.
