@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test executable per concept folder: tests/<folder>/*.cpp -> liex_test_<folder>.
-set(LIEX_TEST_FOLDERS lie kinematics image io render eval learn tracking estimation action baseline pipeline)
+set(LIEX_TEST_FOLDERS lie linalg kinematics image io render eval learn tracking estimation action baseline pipeline)
 foreach(folder IN LISTS LIEX_TEST_FOLDERS)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(NOT sources)

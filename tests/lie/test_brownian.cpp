@@ -104,3 +104,16 @@ TEST(Brownian, RejectsBadParameters) {
 }
 
 }  // namespace
+
+// The covariance factor is the symmetric square root: a diagonal C = diag(σ²) draws ξᵢ = σᵢ zᵢ, the
+// i-th normal of the stream scaled (whatever order the eigenvalues come in, here not ascending).
+TEST(Brownian, DiagonalCovarianceScalesEachNormal) {
+  Eigen::Matrix<double, 6, 1> sigma;
+  sigma << 0.03, 0.03, 0.10, 2.5, 2.5, 1.0;
+  const liex::BrownianMotionSE3<double> bm(Eigen::Matrix<double, 6, 6>(sigma.cwiseAbs2().asDiagonal()), 1.0);
+  liex::Rng a(5), b(5);
+  for (int it = 0; it < 20; ++it) {
+    const liex::Twist<double> xi = bm.sample_increment(a);
+    for (int i = 0; i < 6; ++i) EXPECT_NEAR(xi(i), sigma(i) * liex::standard_normal<double>(b), 1e-15 * sigma(i));
+  }
+}

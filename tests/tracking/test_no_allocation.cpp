@@ -74,9 +74,10 @@ using liex_test::CvTransition;
 using liex_test::Vec2;
 
 TEST(NoAllocation, CounterSeesAllocations) {
+  static std::vector<double>* volatile sink = nullptr;  // volatile: the new/delete pair may not be elided
   const long before = g_allocations.load();
-  auto* v = new std::vector<double>(100);
-  delete v;
+  sink = new std::vector<double>(100);
+  delete sink;
   EXPECT_GE(g_allocations.load() - before, 2);
 }
 

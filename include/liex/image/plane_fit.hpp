@@ -11,8 +11,9 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 
+#include "liex/linalg/symmetric_eigen.hpp"
 #include "liex/util/random.hpp"
 
 namespace liex {
@@ -49,8 +50,8 @@ inline Plane fit_plane_least_squares(std::span<const Eigen::Vector3d> points) {
   mean /= double(points.size());
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (const auto& p : points) cov.noalias() += (p - mean) * (p - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // eigenvalues ascending
-  Plane plane{eig.eigenvectors().col(0).normalized(), 0.0};
+  const auto eig = symmetric_eigen<double, 3>(cov);  // eigenvalues ascending
+  Plane plane{eig.vectors.col(0).normalized(), 0.0};
   plane.offset = -plane.normal.dot(mean);
   plane.orient_towards_camera();
   return plane;

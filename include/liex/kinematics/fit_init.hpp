@@ -23,12 +23,12 @@
 #include <span>
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 
 #include "liex/kinematics/forward_kinematics.hpp"
 #include "liex/kinematics/kabsch.hpp"
 #include "liex/kinematics/kinematic_model.hpp"
 #include "liex/kinematics/pose.hpp"
+#include "liex/linalg/symmetric_eigen.hpp"
 
 namespace liex {
 
@@ -227,10 +227,10 @@ class PoseInitializer {
         const Eigen::Vector3d d = m[idx(k)].template cast<double>() - mean;
         c += d * d.transpose();
       }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(c);
-    const Eigen::Vector3d e = es.eigenvalues();
+    const auto es = symmetric_eigen<double, 3>(c);
+    const Eigen::Vector3d e = es.values;
     if (!(e(2) > 0.0) || e(1) < 1e-6 * e(2)) return std::nullopt;  // collinear: no plane
-    return Vector3(es.eigenvectors().col(0).cast<S>());
+    return Vector3(es.vectors.col(0).cast<S>());
   }
 
   // Sets joint j's parameters (pre = its frame before its own motion) and its frame.
@@ -269,8 +269,7 @@ class PoseInitializer {
         } else {
           Matrix3 r;
           if (pairs >= 2) {
-            Eigen::SelfAdjointEigenSolver<Matrix3> es(Matrix3(h * h.transpose()));
-            const Vector3 e = es.eigenvalues();
+            const Vector3 e = symmetric_eigen<S, 3>(Matrix3(h * h.transpose())).values;
             r = e(1) > S(1e-12) * e(2) ? kabsch_rotation<S>(h) : rotation_between<S>(o_sum, d_sum);
           } else {
             r = rotation_between<S>(o_sum, d_sum);

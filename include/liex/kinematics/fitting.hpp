@@ -20,7 +20,7 @@
 // So runs of identical frames converge at once and large jumps between frames do not trap it.
 //
 // Works for compile-time Skeleton and RuntimeSkeleton alike; no allocation per frame after the
-// PoseFitter is built (fixed-size Eigen types for compile-time models).
+// PoseFitter is built (its least-squares matrices are sized in the constructor).
 #pragma once
 
 #include <algorithm>
@@ -33,7 +33,6 @@
 #include <string>
 #include <utility>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "liex/kinematics/fit_init.hpp"
@@ -41,6 +40,7 @@
 #include "liex/kinematics/kinematic_model.hpp"
 #include "liex/kinematics/pose.hpp"
 #include "liex/lie/se3.hpp"
+#include "liex/linalg/cholesky.hpp"
 
 namespace liex {
 
@@ -97,14 +97,14 @@ class PoseFitter {
   using Options = FitOptions<S>;
   using Result = FitResult<M>;
 
-  static constexpr int ND = M::compile_time_dofs;
-  static constexpr int NP = ND >= 0 ? ND + 1 : Eigen::Dynamic;
-  static constexpr int NR = M::compile_time_joints >= 0 ? 3 * M::compile_time_joints : Eigen::Dynamic;
-  using Jacobian = Eigen::Matrix<S, NR, NP>;
-  using Residual = Eigen::Matrix<S, NR, 1>;
-  using Normal = Eigen::Matrix<S, NP, NP>;
-  using Step = Eigen::Matrix<S, NP, 1>;
-  using Axes = Eigen::Matrix<S, 3, ND>;
+  // The least-squares matrices are dynamic-size for every skeleton: they are sized once in the
+  // constructor (no allocation per fit), and fixed-size ones of up to 60 × 28 made every program that
+  // fits poses take minutes to compile, for no measurable speed-up.
+  using Jacobian = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  using Residual = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+  using Normal = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  using Step = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+  using Axes = Eigen::Matrix<S, 3, Eigen::Dynamic>;
 
   explicit PoseFitter(const M& model, Options options = {})
       : model_(model),
@@ -120,13 +120,14 @@ class PoseFitter {
         trial_(zero_params(model)),
         start_(zero_params(model)),
         other_(zero_params(model)),
-        ldlt_(model.num_dofs() + 1) {
+        cholesky_(model.num_dofs() + 1) {
     const int nd = model.num_dofs(), np = nd + 1, nr = 3 * model.num_joints();
     jac_.setZero(nr, np);
     res_.setZero(nr);
     normal_.setZero(np, np);
     damped_.setZero(np, np);
     grad_.setZero(np);
+    neg_grad_.setZero(np);
     step_.setZero(np);
     diag_.setZero(np);
     axes_w_.setZero(3, nd);
@@ -382,8 +383,9 @@ class PoseFitter {
     int it = 0;
     while (!converged && it < options_.max_iterations) {
       ++it;
-      normal_.noalias() = jac_.transpose() * jac_;
-      grad_.noalias() = jac_.transpose() * res_;
+      // Coefficient-wise products (lazyProduct): these sizes gain nothing from Eigen's GEMM kernels.
+      normal_.noalias() = jac_.transpose().lazyProduct(jac_);
+      grad_.noalias() = jac_.transpose().lazyProduct(res_);
       if (!options_.fit_scale) {
         normal_.row(nd).setZero();
         normal_.col(nd).setZero();
@@ -396,8 +398,11 @@ class PoseFitter {
       for (int attempt = 0; attempt < 30 && !accepted; ++attempt) {
         damped_ = normal_;
         damped_.diagonal() += lambda * diag_;
-        ldlt_.compute(damped_);
-        step_ = ldlt_.solve(-grad_);
+        // λ·diag > 0 makes the damped matrix positive definite; a failed factorisation gives a
+        // NaN step, which raises λ below.
+        neg_grad_ = -grad_;
+        cholesky_.compute(damped_);
+        cholesky_.solve(neg_grad_, step_);
         if (!step_.allFinite()) {
           lambda *= nu;
           nu *= S(2);
@@ -483,9 +488,9 @@ class PoseFitter {
   Jacobian jac_;
   Residual res_;
   Normal normal_, damped_;
-  Step grad_, step_, diag_;
+  Step grad_, neg_grad_, step_, diag_;
   Axes axes_w_, axes_v_;
-  Eigen::LDLT<Normal> ldlt_;
+  DenseCholesky<S> cholesky_;
 };
 
 /// One-shot convenience: fits one frame with a fresh fitter (allocates for runtime models).

@@ -5,11 +5,10 @@
 #include <cmath>
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
-#include <Eigen/SVD>
 
 #include "liex/lie/se3.hpp"
+#include "liex/linalg/rotation_fit.hpp"
+#include "liex/linalg/symmetric_eigen.hpp"
 
 namespace liex {
 
@@ -17,17 +16,13 @@ namespace liex {
 /// centred when a translation is also wanted). Proper rotation (det = +1).
 template <class S>
 Eigen::Matrix<S, 3, 3> kabsch_rotation(const Eigen::Matrix<S, 3, 3>& h) {
-  Eigen::JacobiSVD<Eigen::Matrix<S, 3, 3>> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Matrix<S, 3, 3> u = svd.matrixU();
-  Eigen::Matrix<S, 3, 3> v = svd.matrixV();
-  if ((v * u.transpose()).determinant() < S(0)) v.col(2) = -v.col(2);
-  return v * u.transpose();
+  return rotation_maximising_trace<S>(h).toRotationMatrix();
 }
 
 /// The smallest rotation taking direction a to direction b (any non-zero lengths).
 template <class S>
 Eigen::Matrix<S, 3, 3> rotation_between(const Eigen::Matrix<S, 3, 1>& a, const Eigen::Matrix<S, 3, 1>& b) {
-  return Eigen::Quaternion<S>::FromTwoVectors(a, b).toRotationMatrix();
+  return quaternion_between<S>(a, b).toRotationMatrix();
 }
 
 /// Accumulates weighted point pairs (a_i ↦ b_i) and returns the rigid motion g minimising
@@ -55,7 +50,7 @@ class RigidAlignment {
     if (sw_ <= 0.0) return Eigen::Vector3d::Zero();
     const Eigen::Vector3d ma = sa_ / sw_;
     const Eigen::Matrix3d c = saa_ / sw_ - ma * ma.transpose();
-    return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c, Eigen::EigenvaluesOnly).eigenvalues();
+    return symmetric_eigen<double, 3>(c).values;
   }
 
   /// Whether the a points determine a rotation (at least 3 points, not collinear).

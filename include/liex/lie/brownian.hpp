@@ -8,9 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
-
 #include "liex/lie/se3.hpp"
+#include "liex/linalg/symmetric_eigen.hpp"
 #include "liex/util/random.hpp"
 
 namespace liex {
@@ -27,12 +26,14 @@ class BrownianMotionSE3 {
     if (!(step > S(0))) throw std::invalid_argument("BrownianMotionSE3: step must be > 0");
     if (!covariance.allFinite() || !covariance.isApprox(covariance.transpose(), S(1e-6)))
       throw std::invalid_argument("BrownianMotionSE3: covariance must be finite and symmetric");
-    Eigen::SelfAdjointEigenSolver<Matrix6> eig(covariance);
-    const auto& lambda = eig.eigenvalues();
+    const auto eig = symmetric_eigen<S, 6>(covariance);
+    const auto& lambda = eig.values;
     if (lambda.minCoeff() < -S(1e-6) * std::max(S(1), lambda.maxCoeff()))
       throw std::invalid_argument("BrownianMotionSE3: covariance is not positive semi-definite");
-    // C = L Lᵀ with L = V·sqrt(Λ); works for singular C where a Cholesky factor would not.
-    factor_ = eig.eigenvectors() * lambda.cwiseMax(S(0)).cwiseSqrt().asDiagonal();
+    // C = L Lᵀ with L = V·sqrt(Λ)·Vᵀ, the symmetric square root: it works for singular C, where a
+    // Cholesky factor would not, and does not depend on the order or signs of the eigenvectors, so
+    // a diagonal C = diag(σ²) gives ξᵢ = σᵢ zᵢ exactly.
+    factor_ = eig.vectors * lambda.cwiseMax(S(0)).cwiseSqrt().asDiagonal() * eig.vectors.transpose();
     sqrt_step_ = std::sqrt(step);
   }
 

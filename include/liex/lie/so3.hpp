@@ -11,9 +11,9 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 
 #include "liex/lie/series.hpp"
+#include "liex/linalg/rotation_fit.hpp"
 #include "liex/util/random.hpp"
 
 namespace liex {
@@ -41,15 +41,12 @@ class SO3 {
     return r;
   }
 
-  /// From a 3×3 matrix: the nearest rotation in the Frobenius norm (polar decomposition via SVD),
-  /// so slightly non-orthogonal input is projected back onto the group. NaN input gives NaN.
+  /// From a 3×3 matrix: the nearest rotation in the Frobenius norm (the rotation factor of the polar
+  /// decomposition, found as the R maximising tr(Rᵀ m)), so slightly non-orthogonal input is
+  /// projected back onto the group. NaN input gives NaN.
   static SO3 from_matrix(const Matrix& m) {
     if (!m.allFinite()) return nan();
-    Eigen::JacobiSVD<Matrix> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Matrix u = svd.matrixU();
-    const Matrix v = svd.matrixV();
-    if ((u * v.transpose()).determinant() < S(0)) u.col(2) = -u.col(2);
-    return from_quaternion(Quaternion(Matrix(u * v.transpose())));
+    return from_quaternion(rotation_maximising_trace<S>(Matrix(m.transpose())));
   }
 
   /// A rotation whose every coefficient is NaN (the result of NaN input).
