@@ -212,7 +212,7 @@ int main(int argc, char** argv) {
   app.add_option("--check-margin", to.check_margin_mm, "mm by which the full estimate must be predicted better");
   app.add_option("--proposal-share", to.proposal_share,
                  "share of particles proposed around the current frame's full-estimate candidates (0 = the paper's Brownian proposal only)");
-  app.add_option("--proposal-candidates", to.proposal_candidates, "K_t of the per-frame full estimates behind the proposals (0 = the model's)");
+  app.add_option("--proposal-candidates", to.proposal_candidates, "K_t of the per-frame full estimates behind the proposals (default 20; at most the model's K_t, 0 = the model's)");
   app.add_option("--lost-frames", to.lost_frames, "consecutive lost frames (or failed checks) before re-initialising");
   bool single_init = false;
   app.add_flag("--init-from-estimate", single_init,

@@ -84,6 +84,17 @@ TEST(Components, RunLabellingMatchesAFloodFillOnRandomMasks) {
       const int best = count ? static_cast<int>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin()) + 1 : 0;
       for (std::size_t i = 0; i < m.size(); ++i) ASSERT_EQ(keep[i], expected[i] == best && best ? 1 : 0);
       EXPECT_EQ(largest, count ? sizes[static_cast<std::size_t>(best - 1)] : 0);
+      // Restricted to the set pixels' bounding box (as extract_foreground does): the same result.
+      liex::PixelBox box{w, h, 0, 0};
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u)
+          if (m[static_cast<std::size_t>(v * w + u)])
+            box = {std::min(box.u0, u), std::min(box.v0, v), std::max(box.u1, u + 1), std::max(box.v1, v + 1)};
+      auto keep_box = m;
+      EXPECT_EQ(liex::keep_largest_component(keep_box, w, h, eight ? liex::Connectivity::eight : liex::Connectivity::four,
+                                             ws, box),
+                largest);
+      ASSERT_EQ(keep_box, keep) << "trial " << trial;
     }
   }
 }

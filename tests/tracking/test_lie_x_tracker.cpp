@@ -385,3 +385,28 @@ TEST(Smoothing, RejectsBadInput) {
 }
 
 }  // namespace
+
+// proposal_candidates (default 20) is capped at the model's K_t (10 here): the default, 0 (the
+// model's K_t) and 10 give bit-identical tracks; 3 proposes from fewer candidates and differs.
+TEST(LieXTracker, ProposalCandidatesAreCappedAtTheModelsKt) {
+  ASSERT_EQ(fixture().estimator.options().candidates, 10);
+  TrackerOptions o;
+  o.seed = 4;
+  ASSERT_EQ(o.proposal_candidates, 20);
+  const TrackRun by_default = run(fixture().walk, o);
+  o.proposal_candidates = 0;
+  const TrackRun own = run(fixture().walk, o);
+  o.proposal_candidates = 10;
+  const TrackRun ten = run(fixture().walk, o);
+  o.proposal_candidates = 3;
+  const TrackRun three = run(fixture().walk, o);
+  ASSERT_EQ(by_default.positions.size(), own.positions.size());
+  bool three_differs = false;
+  for (std::size_t f = 0; f < own.positions.size(); ++f)
+    for (std::size_t j = 0; j < own.positions[f].size(); ++j) {
+      EXPECT_EQ(by_default.positions[f][j], own.positions[f][j]) << "frame " << f;
+      EXPECT_EQ(ten.positions[f][j], own.positions[f][j]) << "frame " << f;
+      three_differs = three_differs || three.positions[f][j] != own.positions[f][j];
+    }
+  EXPECT_TRUE(three_differs);
+}

@@ -12,10 +12,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "liex/image/pixel_box.hpp"
 
 namespace liex {
 
@@ -57,37 +60,38 @@ inline void join(std::vector<PixelRun>& runs, std::int32_t a, std::int32_t b) {
 }
 }  // namespace components_detail
 
-/// Labels the set pixels of `mask` (width × height) into ws.labels / ws.sizes; returns the number of
-/// components. Components are numbered in raster order of their first (top-left-most) pixel.
-inline int label_components(std::span<const std::uint8_t> mask, int width, int height, Connectivity connectivity,
-                            ComponentWorkspace& ws) {
+namespace components_detail {
+/// The runs of the set pixels inside `box` (clipped to the image), joined into components:
+/// ws.runs, ws.run_labels and ws.sizes; returns the number of components, numbered in raster order
+/// of their first (top-left-most) pixel.
+inline int label_runs(std::span<const std::uint8_t> mask, int width, int height, Connectivity connectivity,
+                      ComponentWorkspace& ws, PixelBox box) {
   const std::size_t n = std::size_t(width > 0 ? width : 0) * std::size_t(height > 0 ? height : 0);
   if (mask.size() != n)
     throw std::invalid_argument("label_components: mask has " + std::to_string(mask.size()) + " values for a " +
                                 std::to_string(width) + "x" + std::to_string(height) + " image");
   if (n > std::size_t(INT32_MAX)) throw std::invalid_argument("label_components: image too large for 32-bit labels");
-  ws.labels.assign(n, 0);
+  box = box.clipped(width, height);
   ws.sizes.clear();
   ws.runs.clear();
   // 8-connectivity also joins runs that touch only diagonally.
   const std::int32_t d = connectivity == Connectivity::eight ? 1 : 0;
   std::size_t prev_first = 0, prev_last = 0;  // the previous row's runs: [prev_first, prev_last)
-  for (int v = 0; v < height; ++v) {
+  for (int v = box.v0; v < box.v1; ++v) {
     const std::uint8_t* row = mask.data() + std::size_t(v) * std::size_t(width);
     const std::size_t first = ws.runs.size();
     std::size_t k = prev_first;  // the first run above that may still overlap
-    int u = 0;
-    while (u < width) {
-      while (u < width && !row[u]) ++u;
-      if (u == width) break;
+    int u = box.u0;
+    while (u < box.u1) {
+      while (u < box.u1 && !row[u]) ++u;
+      if (u == box.u1) break;
       const int b = u;
-      while (u < width && row[u]) ++u;
+      while (u < box.u1 && row[u]) ++u;
       const auto self = static_cast<std::int32_t>(ws.runs.size());
       ws.runs.push_back({v, b, u, self});
       // Runs above that end before this one starts (less the diagonal) overlap no later run either.
       while (k < prev_last && ws.runs[k].end + d <= b) ++k;
-      for (std::size_t j = k; j < prev_last && ws.runs[j].begin < u + d; ++j)
-        components_detail::join(ws.runs, self, static_cast<std::int32_t>(j));
+      for (std::size_t j = k; j < prev_last && ws.runs[j].begin < u + d; ++j) join(ws.runs, self, static_cast<std::int32_t>(j));
     }
     prev_first = first;
     prev_last = ws.runs.size();
@@ -95,7 +99,7 @@ inline int label_components(std::span<const std::uint8_t> mask, int width, int h
   ws.run_labels.resize(ws.runs.size());
   std::int32_t label = 0;
   for (std::size_t i = 0; i < ws.runs.size(); ++i) {
-    const auto root = components_detail::find_root(ws.runs, static_cast<std::int32_t>(i));
+    const auto root = find_root(ws.runs, static_cast<std::int32_t>(i));
     // Roots are each component's first run, met before its other runs.
     if (root == static_cast<std::int32_t>(i)) {
       ws.run_labels[i] = ++label;
@@ -103,20 +107,34 @@ inline int label_components(std::span<const std::uint8_t> mask, int width, int h
     } else {
       ws.run_labels[i] = ws.run_labels[std::size_t(root)];
     }
-    const auto& r = ws.runs[i];
-    const std::int32_t l = ws.run_labels[i];
-    ws.sizes[std::size_t(l - 1)] += r.end - r.begin;
-    std::fill_n(ws.labels.begin() + std::ptrdiff_t(std::size_t(r.row) * std::size_t(width) + std::size_t(r.begin)),
-                r.end - r.begin, l);
+    ws.sizes[std::size_t(ws.run_labels[i] - 1)] += ws.runs[i].end - ws.runs[i].begin;
   }
   return label;
 }
+}  // namespace components_detail
+
+/// Labels the set pixels of `mask` (width × height) into ws.labels / ws.sizes; returns the number of
+/// components. Components are numbered in raster order of their first (top-left-most) pixel.
+inline int label_components(std::span<const std::uint8_t> mask, int width, int height, Connectivity connectivity,
+                            ComponentWorkspace& ws) {
+  const int count = components_detail::label_runs(mask, width, height, connectivity, ws, PixelBox{0, 0, width, height});
+  ws.labels.assign(mask.size(), 0);
+  for (std::size_t i = 0; i < ws.runs.size(); ++i) {
+    const auto& r = ws.runs[i];
+    std::fill_n(ws.labels.begin() + std::ptrdiff_t(std::size_t(r.row) * std::size_t(width) + std::size_t(r.begin)),
+                r.end - r.begin, ws.run_labels[i]);
+  }
+  return count;
+}
 
 /// Clears every set pixel of `mask` outside its largest component (ties: the first in raster order);
-/// returns that component's size (0 when the mask is empty).
+/// returns that component's size (0 when the mask is empty). With `within`, only the pixels inside
+/// that box are looked at (pass the bounding box of the set pixels to skip the empty rest of the
+/// image); set pixels outside it are left as they are. ws.labels is not filled.
 inline int keep_largest_component(std::span<std::uint8_t> mask, int width, int height, Connectivity connectivity,
-                                  ComponentWorkspace& ws) {
-  const int count = label_components(mask, width, height, connectivity, ws);
+                                  ComponentWorkspace& ws, std::optional<PixelBox> within = std::nullopt) {
+  const int count = components_detail::label_runs(mask, width, height, connectivity, ws,
+                                                  within.value_or(PixelBox{0, 0, width, height}));
   if (count == 0) return 0;
   std::int32_t best = 0;
   for (std::int32_t k = 1; k < count; ++k)

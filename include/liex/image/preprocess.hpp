@@ -139,15 +139,28 @@ void extract_foreground(const DepthImage& depth, const PinholeCamera<S>& camera,
   // Step 1: valid pixels, depth range, background markers, region of interest.
   const PixelBox roi = o.roi ? o.roi->clipped(w, h) : PixelBox{0, 0, w, h};
   std::size_t n_valid = 0, n_candidates = 0;
-  for (int v = roi.v0; v < roi.v1; ++v)
+  // The bounding box of the candidates: every later step looks only inside it (the object is
+  // usually a small part of the frame).
+  PixelBox cand{w, h, 0, 0};
+  for (int v = roi.v0; v < roi.v1; ++v) {
+    const float* row = depth.data() + index(0, v);
+    std::uint8_t* mrow = out.mask.data() + index(0, v);
+    int first = w, last = -1;
     for (int u = roi.u0; u < roi.u1; ++u) {
-      const float d = depth(u, v);
-      if (!DepthImage::valid(d) || d >= o.background_at_or_above) continue;
-      ++n_valid;
-      if (d < o.near || d > o.far) continue;
-      out.mask[index(u, v)] = 1;
-      ++n_candidates;
+      const float d = row[u];
+      // DepthImage::valid(d): > 0 and finite.
+      const bool valid = d > 0.0f && d < std::numeric_limits<float>::infinity() && d < o.background_at_or_above;
+      const bool in_range = valid && d >= o.near && d <= o.far;
+      n_valid += valid ? 1u : 0u;
+      n_candidates += in_range ? 1u : 0u;
+      mrow[u] = in_range ? 1 : 0;
+      if (in_range) {
+        first = std::min(first, u);
+        last = u;
+      }
     }
+    if (last >= 0) cand = {std::min(cand.u0, first), std::min(cand.v0, v), std::max(cand.u1, last + 1), v + 1};
+  }
   const auto region = [&o] { return std::string(o.roi ? " in the region of interest" : ""); };
   if (n_valid == 0)
     no_object("no valid depth" + region() + " (all pixels 0, NaN, infinite or at/beyond the background " +
@@ -155,6 +168,7 @@ void extract_foreground(const DepthImage& depth, const PinholeCamera<S>& camera,
   if (n_candidates == 0)
     no_object(std::to_string(n_valid) + " valid pixels" + region() + ", none in the depth range [" + mm(o.near) +
               ", " + mm(o.far) + "] mm");
+  const PixelBox& box_in = cand;  // all candidates (and so every object pixel) lie inside
 
   // Step 2: background plane.
   if (o.plane_mode != BackgroundPlane::none) {
@@ -182,8 +196,8 @@ void extract_foreground(const DepthImage& depth, const PinholeCamera<S>& camera,
     }
     const Plane& pl = out.plane->plane;
     n_candidates = 0;
-    for (int v = roi.v0; v < roi.v1; ++v)
-      for (int u = roi.u0; u < roi.u1; ++u) {
+    for (int v = box_in.v0; v < box_in.v1; ++v)
+      for (int u = box_in.u0; u < box_in.u1; ++u) {
         auto& m = out.mask[index(u, v)];
         if (!m) continue;
         if (pl.signed_distance(unproject(u, v, depth(u, v))) <= double(o.plane_margin))
@@ -199,22 +213,22 @@ void extract_foreground(const DepthImage& depth, const PinholeCamera<S>& camera,
   if (o.band_from_nearest > 0.0f) {
     auto& ds = out.work.depths;
     ds.clear();
-    for (int v = roi.v0; v < roi.v1; ++v)
-      for (int u = roi.u0; u < roi.u1; ++u)
+    for (int v = box_in.v0; v < box_in.v1; ++v)
+      for (int u = box_in.u0; u < box_in.u1; ++u)
         if (out.mask[index(u, v)]) ds.push_back(depth(u, v));
     const std::size_t k = std::min(std::size_t(o.nearest_outliers), ds.size() - 1);
     std::nth_element(ds.begin(), ds.begin() + std::ptrdiff_t(k), ds.end());
     const float limit = ds[k] + o.band_from_nearest;
     const float lower = ds[k];
-    for (int v = roi.v0; v < roi.v1; ++v)
-      for (int u = roi.u0; u < roi.u1; ++u) {
+    for (int v = box_in.v0; v < box_in.v1; ++v)
+      for (int u = box_in.u0; u < box_in.u1; ++u) {
         auto& m = out.mask[index(u, v)];
         if (m && (depth(u, v) > limit || depth(u, v) < lower)) m = 0;
       }
   }
 
   // Step 4: largest connected component.
-  if (o.largest_component) keep_largest_component(out.mask, w, h, o.connectivity, out.work.components);
+  if (o.largest_component) keep_largest_component(out.mask, w, h, o.connectivity, out.work.components, box_in);
 
   // Statistics of the object pixels.
   double su = 0.0, sv = 0.0, sd = 0.0;
@@ -222,8 +236,8 @@ void extract_foreground(const DepthImage& depth, const PinholeCamera<S>& camera,
   int count = 0;
   PixelBox box{w, h, 0, 0};
   float dmin = std::numeric_limits<float>::infinity(), dmax = 0.0f;
-  for (int v = roi.v0; v < roi.v1; ++v)
-    for (int u = roi.u0; u < roi.u1; ++u) {
+  for (int v = box_in.v0; v < box_in.v1; ++v)
+    for (int u = box_in.u0; u < box_in.u1; ++u) {
       if (!out.mask[index(u, v)]) continue;
       const float d = depth(u, v);
       ++count;

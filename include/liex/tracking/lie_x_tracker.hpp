@@ -28,6 +28,7 @@
 // frame; later frames (re-initialisations included) allocate nothing for compile-time skeletons.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -81,8 +82,10 @@ struct TrackerOptions {
   /// state. 0 = the paper's proposal. A full estimate is then made every frame (it also serves the
   /// checks above).
   double proposal_share = 0.1;
-  /// K_t of those per-frame full estimates (0 = the estimator's own K_t).
-  int proposal_candidates = 0;
+  /// K_t of those per-frame full estimates: at most the estimator's own K_t (0 = that K_t). They
+  /// seed only `proposal_share` of the particles; with the standard mouse model 20 of its 40 tracked
+  /// as well as all 40 at 9 % less time per frame (docs/tracking.md).
+  int proposal_candidates = 20;
   /// > 0: the estimate is the weighted mean of the particles within this mean joint distance (mm) of
   /// the best one (the dominant hypothesis); 0: of all particles (the paper's weighted average).
   double mode_radius_mm = 0.0;
@@ -312,7 +315,8 @@ class LieXTracker {
   }
 
   int check_candidates() const {
-    return options_.proposal_candidates > 0 ? options_.proposal_candidates : estimator_->options().candidates;
+    const int own = estimator_->options().candidates;
+    return options_.proposal_candidates > 0 ? std::min(options_.proposal_candidates, own) : own;
   }
 
   // CDF of π(m) over a full estimate's candidates (relative to the chosen one's m0, so that it never
