@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages liex needs to build, test and benchmark (skips what is present).
 set -euo pipefail
-packages=(cmake make g++ pkg-config libeigen3-dev libpng-dev nlohmann-json3-dev libcli11-dev
+packages=(cmake make ninja-build g++ pkg-config libeigen3-dev libpng-dev nlohmann-json3-dev libcli11-dev
           libgtest-dev libgmock-dev googletest libbenchmark-dev)
 missing=()
 for p in "${packages[@]}"; do
