@@ -67,7 +67,7 @@ TEST(Components, RunLabellingMatchesAFloodFillOnRandomMasks) {
   liex::Rng rng(42);
   liex::ComponentWorkspace ws;
   for (int trial = 0; trial < 60; ++trial) {
-    const int w = 1 + trial % 23, h = 1 + (trial * 7) % 19;
+    const int w = 1 + (trial * 13) % 41, h = 1 + (trial * 7) % 19;  // widths 1..41: 8-byte steps and tails
     const double density = 0.1 + 0.15 * (trial % 6);
     std::vector<std::uint8_t> m(static_cast<std::size_t>(w * h));
     for (auto& x : m) x = liex::uniform01(rng) < density ? 1 : 0;
@@ -91,10 +91,26 @@ TEST(Components, RunLabellingMatchesAFloodFillOnRandomMasks) {
           if (m[static_cast<std::size_t>(v * w + u)])
             box = {std::min(box.u0, u), std::min(box.v0, v), std::max(box.u1, u + 1), std::max(box.v1, v + 1)};
       auto keep_box = m;
+      liex::PixelBox kept{-1, -1, -1, -1};
       EXPECT_EQ(liex::keep_largest_component(keep_box, w, h, eight ? liex::Connectivity::eight : liex::Connectivity::four,
-                                             ws, box),
+                                             ws, box, &kept),
                 largest);
       ASSERT_EQ(keep_box, keep) << "trial " << trial;
+      // The kept component's tight bounding box.
+      liex::PixelBox expected_kept{w, h, 0, 0};
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u)
+          if (keep[static_cast<std::size_t>(v * w + u)])
+            expected_kept = {std::min(expected_kept.u0, u), std::min(expected_kept.v0, v), std::max(expected_kept.u1, u + 1),
+                             std::max(expected_kept.v1, v + 1)};
+      if (largest == 0) expected_kept = {0, 0, 0, 0};
+      EXPECT_EQ(kept, expected_kept) << "trial " << trial;
+      // Any non-zero byte counts as set (the runs are found eight bytes at a time).
+      auto wide = m;
+      const auto set_value = static_cast<std::uint8_t>(1 + (trial * 37) % 255);
+      for (auto& x : wide) x = x ? set_value : std::uint8_t{0};
+      liex::label_components(wide, w, h, eight ? liex::Connectivity::eight : liex::Connectivity::four, ws);
+      ASSERT_EQ(ws.labels, expected) << "trial " << trial << " with set value " << 1 + (trial * 37) % 255;
     }
   }
 }

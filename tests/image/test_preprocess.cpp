@@ -8,6 +8,7 @@
 #include <liex/image/preprocess.hpp>
 #include <liex/io/png.hpp>
 #include <liex/io/pose_sequence.hpp>
+#include <liex/util/random.hpp>
 
 #include "common/test_data.hpp"
 
@@ -154,6 +155,54 @@ TEST(Preprocess, FourVersusEightConnectivity) {
   EXPECT_EQ(liex::extract_foreground(img, kCam, o).pixel_count, 13);
   o.connectivity = liex::Connectivity::four;
   EXPECT_EQ(liex::extract_foreground(img, kCam, o).pixel_count, 9);
+}
+
+TEST(Preprocess, CandidateMaskMatchesAPerPixelReference) {
+  // Step 1 runs four pixels at a time where SSE2 is available: on images of odd widths full of
+  // special values (0, negative, NaN, ±∞, background markers, values exactly at near and far), with
+  // and without a region of interest, the mask, count, box and statistics equal a plain per-pixel
+  // evaluation of the documented tests.
+  const float specials[] = {0.0f, -5.0f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(), 2000.0f, 2500.0f, 300.0f, 900.0f};
+  liex::Rng rng(7);
+  liex::Foreground fg;
+  for (int trial = 0; trial < 24; ++trial) {
+    const int w = 1 + (trial * 11) % 37, h = 1 + (trial * 5) % 13;
+    DepthImage img(w, h);
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u)
+        img(u, v) = liex::uniform01(rng) < 0.3 ? specials[liex::uniform_index(rng, 9)] : liex::uniform<float>(rng, 100.0f, 2600.0f);
+    liex::ForegroundOptions o;
+    o.near = 300.0f;
+    o.far = 900.0f;
+    o.background_at_or_above = 2000.0f;
+    o.largest_component = false;
+    if (trial % 3 == 2) o.roi = liex::PixelBox{w / 4, h / 3, w - w / 5, h};
+    const liex::PixelBox roi = o.roi ? o.roi->clipped(w, h) : liex::PixelBox{0, 0, w, h};
+    std::vector<std::uint8_t> expected(static_cast<std::size_t>(w * h), 0);
+    int count = 0;
+    liex::PixelBox box{w, h, 0, 0};
+    double sum_depth = 0.0;
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const float d = img(u, v);
+        const bool in = roi.contains(u, v) && DepthImage::valid(d) && d < 2000.0f && d >= 300.0f && d <= 900.0f;
+        if (!in) continue;
+        expected[static_cast<std::size_t>(v * w + u)] = 1;
+        ++count;
+        sum_depth += d;
+        box = {std::min(box.u0, u), std::min(box.v0, v), std::max(box.u1, u + 1), std::max(box.v1, v + 1)};
+      }
+    if (count == 0) {
+      EXPECT_THROW(liex::extract_foreground(img, kCam, o, fg), liex::NoForegroundError) << "trial " << trial;
+      continue;
+    }
+    liex::extract_foreground(img, kCam, o, fg);
+    EXPECT_EQ(fg.mask, expected) << "trial " << trial;
+    EXPECT_EQ(fg.pixel_count, count);
+    EXPECT_EQ(fg.box, box);
+    EXPECT_NEAR(fg.mean_depth, sum_depth / count, 1e-9 * sum_depth / count);
+  }
 }
 
 TEST(Preprocess, NoObjectThrowsWithReason) {

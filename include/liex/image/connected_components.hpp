@@ -61,6 +61,27 @@ inline void join(std::vector<PixelRun>& runs, std::int32_t a, std::int32_t b) {
 }  // namespace components_detail
 
 namespace components_detail {
+/// The first u in [u, end) with row[u] set (end if none): eight pixels per step while all are
+/// clear (masks are mostly long stretches of background).
+inline int skip_clear(const std::uint8_t* row, int u, int end) {
+  for (std::uint64_t word; u + 8 <= end; u += 8) {
+    std::memcpy(&word, row + u, 8);
+    if (word != 0) break;
+  }
+  while (u < end && !row[u]) ++u;
+  return u;
+}
+/// The first u in [u, end) with row[u] clear (end if none): eight pixels per step while none is.
+inline int skip_set(const std::uint8_t* row, int u, int end) {
+  constexpr std::uint64_t ones = 0x0101010101010101ull, highs = 0x8080808080808080ull;
+  for (std::uint64_t word; u + 8 <= end; u += 8) {
+    std::memcpy(&word, row + u, 8);
+    if ((word - ones) & ~word & highs) break;  // some byte is zero
+  }
+  while (u < end && row[u]) ++u;
+  return u;
+}
+
 /// The runs of the set pixels inside `box` (clipped to the image), joined into components:
 /// ws.runs, ws.run_labels and ws.sizes; returns the number of components, numbered in raster order
 /// of their first (top-left-most) pixel.
@@ -83,10 +104,10 @@ inline int label_runs(std::span<const std::uint8_t> mask, int width, int height,
     std::size_t k = prev_first;  // the first run above that may still overlap
     int u = box.u0;
     while (u < box.u1) {
-      while (u < box.u1 && !row[u]) ++u;
+      u = skip_clear(row, u, box.u1);
       if (u == box.u1) break;
       const int b = u;
-      while (u < box.u1 && row[u]) ++u;
+      u = skip_set(row, u, box.u1);
       const auto self = static_cast<std::int32_t>(ws.runs.size());
       ws.runs.push_back({v, b, u, self});
       // Runs above that end before this one starts (less the diagonal) overlap no later run either.
@@ -130,21 +151,29 @@ inline int label_components(std::span<const std::uint8_t> mask, int width, int h
 /// Clears every set pixel of `mask` outside its largest component (ties: the first in raster order);
 /// returns that component's size (0 when the mask is empty). With `within`, only the pixels inside
 /// that box are looked at (pass the bounding box of the set pixels to skip the empty rest of the
-/// image); set pixels outside it are left as they are. ws.labels is not filled.
+/// image); set pixels outside it are left as they are. With `kept_box`, the tight bounding box of
+/// the kept component is written there (an empty box {0, 0, 0, 0} when the mask is empty).
+/// ws.labels is not filled.
 inline int keep_largest_component(std::span<std::uint8_t> mask, int width, int height, Connectivity connectivity,
-                                  ComponentWorkspace& ws, std::optional<PixelBox> within = std::nullopt) {
+                                  ComponentWorkspace& ws, std::optional<PixelBox> within = std::nullopt,
+                                  PixelBox* kept_box = nullptr) {
   const int count = components_detail::label_runs(mask, width, height, connectivity, ws,
                                                   within.value_or(PixelBox{0, 0, width, height}));
+  if (kept_box) *kept_box = PixelBox{0, 0, 0, 0};
   if (count == 0) return 0;
   std::int32_t best = 0;
   for (std::int32_t k = 1; k < count; ++k)
     if (ws.sizes[std::size_t(k)] > ws.sizes[std::size_t(best)]) best = k;
   const std::int32_t keep = best + 1;
+  PixelBox box{width, height, 0, 0};
   for (std::size_t i = 0; i < ws.runs.size(); ++i) {
     const auto& r = ws.runs[i];
-    std::memset(mask.data() + std::size_t(r.row) * std::size_t(width) + std::size_t(r.begin), ws.run_labels[i] == keep ? 1 : 0,
+    const bool kept = ws.run_labels[i] == keep;
+    if (kept) box = {std::min(box.u0, r.begin), std::min(box.v0, r.row), std::max(box.u1, r.end), std::max(box.v1, r.row + 1)};
+    std::memset(mask.data() + std::size_t(r.row) * std::size_t(width) + std::size_t(r.begin), kept ? 1 : 0,
                 std::size_t(r.end - r.begin));
   }
+  if (kept_box) *kept_box = box;
   return ws.sizes[std::size_t(best)];
 }
 

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -30,6 +31,10 @@
 #include <vector>
 
 #include <Eigen/Core>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "liex/image/camera.hpp"
 #include "liex/image/connected_components.hpp"
@@ -125,7 +130,7 @@ void extract_foreground(const DepthImage& depth, const PinholeCamera<S>& camera,
   const int w = depth.width(), h = depth.height();
   out.width = w;
   out.height = h;
-  out.mask.assign(depth.size(), 0);
+  out.mask.resize(depth.size());
   out.cloud.clear();
   out.pixel_count = 0;
   out.plane.reset();
@@ -138,28 +143,58 @@ void extract_foreground(const DepthImage& depth, const PinholeCamera<S>& camera,
 
   // Step 1: valid pixels, depth range, background markers, region of interest.
   const PixelBox roi = o.roi ? o.roi->clipped(w, h) : PixelBox{0, 0, w, h};
+  if (roi != PixelBox{0, 0, w, h}) std::fill(out.mask.begin(), out.mask.end(), std::uint8_t{0});
   std::size_t n_valid = 0, n_candidates = 0;
   // The bounding box of the candidates: every later step looks only inside it (the object is
   // usually a small part of the frame).
-  PixelBox cand{w, h, 0, 0};
+  PixelBox box_in{w, h, 0, 0};
+  const float bg = std::min(o.background_at_or_above, std::numeric_limits<float>::infinity());
+  const float near = o.near, far = o.far;
   for (int v = roi.v0; v < roi.v1; ++v) {
     const float* row = depth.data() + index(0, v);
     std::uint8_t* mrow = out.mask.data() + index(0, v);
-    int first = w, last = -1;
-    for (int u = roi.u0; u < roi.u1; ++u) {
-      const float d = row[u];
-      // DepthImage::valid(d): > 0 and finite.
-      const bool valid = d > 0.0f && d < std::numeric_limits<float>::infinity() && d < o.background_at_or_above;
-      const bool in_range = valid && d >= o.near && d <= o.far;
-      n_valid += valid ? 1u : 0u;
-      n_candidates += in_range ? 1u : 0u;
-      mrow[u] = in_range ? 1 : 0;
-      if (in_range) {
-        first = std::min(first, u);
-        last = u;
+    int row_valid = 0, row_candidates = 0;
+    int u = roi.u0;
+#if defined(__SSE2__)
+    // Four pixels at a time; the same tests as the scalar loop below (comparisons with NaN fail).
+    {
+      const __m128 zero = _mm_setzero_ps(), inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+      const __m128 lim = _mm_set1_ps(bg), lo = _mm_set1_ps(near), hi = _mm_set1_ps(far);
+      for (; u + 4 <= roi.u1; u += 4) {
+        const __m128 d = _mm_loadu_ps(row + u);
+        const __m128 valid = _mm_and_ps(_mm_and_ps(_mm_cmpgt_ps(d, zero), _mm_cmplt_ps(d, inf)), _mm_cmplt_ps(d, lim));
+        const __m128 in_range = _mm_and_ps(valid, _mm_and_ps(_mm_cmpge_ps(d, lo), _mm_cmple_ps(d, hi)));
+        const auto valid_bits = static_cast<unsigned>(_mm_movemask_ps(valid));
+        const auto in_bits = static_cast<unsigned>(_mm_movemask_ps(in_range));
+        // (A table, not std::popcount: without -mpopcnt that is a library call.)
+        constexpr int bits_set[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+        row_valid += bits_set[valid_bits];
+        row_candidates += bits_set[in_bits];
+        // Bit k of in_bits → byte k (little-endian) of the four mask bytes.
+        const std::uint32_t bytes = (in_bits & 1u) | ((in_bits & 2u) << 7) | ((in_bits & 4u) << 14) | ((in_bits & 8u) << 21);
+        std::memcpy(mrow + u, &bytes, 4);
       }
     }
-    if (last >= 0) cand = {std::min(cand.u0, first), std::min(cand.v0, v), std::max(cand.u1, last + 1), v + 1};
+#endif
+    // Branch-free (whether a noisy pixel is in range is unpredictable): the tests are combined as
+    // integers. DepthImage::valid(d): > 0 and finite (d < bg ≤ ∞; NaN fails every test).
+    for (; u < roi.u1; ++u) {
+      const float d = row[u];
+      const int valid = static_cast<int>(d > 0.0f) & static_cast<int>(d < std::numeric_limits<float>::infinity()) &
+                        static_cast<int>(d < bg);
+      const int in_range = valid & static_cast<int>(d >= near) & static_cast<int>(d <= far);
+      row_valid += valid;
+      row_candidates += in_range;
+      mrow[u] = static_cast<std::uint8_t>(in_range);
+    }
+    n_valid += std::size_t(row_valid);
+    n_candidates += std::size_t(row_candidates);
+    if (row_candidates > 0) {
+      int first = roi.u0, last = roi.u1 - 1;
+      while (!mrow[first]) ++first;
+      while (!mrow[last]) --last;
+      box_in = {std::min(box_in.u0, first), std::min(box_in.v0, v), std::max(box_in.u1, last + 1), v + 1};
+    }
   }
   const auto region = [&o] { return std::string(o.roi ? " in the region of interest" : ""); };
   if (n_valid == 0)
@@ -168,7 +203,6 @@ void extract_foreground(const DepthImage& depth, const PinholeCamera<S>& camera,
   if (n_candidates == 0)
     no_object(std::to_string(n_valid) + " valid pixels" + region() + ", none in the depth range [" + mm(o.near) +
               ", " + mm(o.far) + "] mm");
-  const PixelBox& box_in = cand;  // all candidates (and so every object pixel) lie inside
 
   // Step 2: background plane.
   if (o.plane_mode != BackgroundPlane::none) {
@@ -227,8 +261,9 @@ void extract_foreground(const DepthImage& depth, const PinholeCamera<S>& camera,
       }
   }
 
-  // Step 4: largest connected component.
-  if (o.largest_component) keep_largest_component(out.mask, w, h, o.connectivity, out.work.components, box_in);
+  // Step 4: largest connected component; the later loops need to look only inside it.
+  PixelBox object_in = box_in;
+  if (o.largest_component) keep_largest_component(out.mask, w, h, o.connectivity, out.work.components, box_in, &object_in);
 
   // Statistics of the object pixels.
   double su = 0.0, sv = 0.0, sd = 0.0;
@@ -236,8 +271,8 @@ void extract_foreground(const DepthImage& depth, const PinholeCamera<S>& camera,
   int count = 0;
   PixelBox box{w, h, 0, 0};
   float dmin = std::numeric_limits<float>::infinity(), dmax = 0.0f;
-  for (int v = box_in.v0; v < box_in.v1; ++v)
-    for (int u = box_in.u0; u < box_in.u1; ++u) {
+  for (int v = object_in.v0; v < object_in.v1; ++v)
+    for (int u = object_in.u0; u < object_in.u1; ++u) {
       if (!out.mask[index(u, v)]) continue;
       const float d = depth(u, v);
       ++count;
