@@ -118,7 +118,11 @@ int run(const M& model, liex::render::Species species, const TrackSettings& st) 
     for (int j = 0; j < model.num_joints(); ++j)
       smoothed.frame(f).col(j) = smoothed_points[static_cast<std::size_t>(f * model.num_joints() + j)];
   const auto smooth_err = liex::evaluate_joint_errors(truth, smoothed, eval);
-  const double fps = seconds > 0 ? test.size() / seconds : 0;
+  // Frames/s from the depth frame: the preprocessing (object view, timed when the test set was
+  // rendered) plus the tracking step.
+  const double preprocess = lp::preprocess_seconds(test);
+  const double fps = seconds + preprocess > 0 ? test.size() / (seconds + preprocess) : 0;
+  const double ms_per_frame = test.size() > 0 ? 1e3 * preprocess / test.size() : 0.0;
   const auto reinit = tracker.reinitialisations();
 
   std::printf("%s: %d frames of %s\n", name.c_str(), test.size(), test.origin.front().c_str());
@@ -129,6 +133,7 @@ int run(const M& model, liex::render::Species species, const TrackSettings& st) 
   std::printf("tracking, smoothed (SG ±%d)        %8.3f mm\n", st.smooth_half_window, smooth_err.mean_joint_error_mm);
   std::printf("tracking / estimation              %8.3f\n", track_err.mean_joint_error_mm / per_frame.errors.mean_joint_error_mm);
   std::printf("re-initialisations after lost tracks: %ld\n", static_cast<long>(reinit));
+  std::printf("frames/s include the preprocessing (object view): %.3f ms/frame\n", ms_per_frame);
 
   nlohmann::ordered_json doc;
   doc["species"] = name;
@@ -141,6 +146,7 @@ int run(const M& model, liex::render::Species species, const TrackSettings& st) 
   doc["tracking_fps"] = fps;
   doc["tracking_threads"] = st.track_threads;
   doc["estimation_fps"] = per_frame.fps;
+  doc["preprocessing_ms_per_frame"] = ms_per_frame;
   doc["particles"] = st.particles;
   doc["cascade_base"] = st.cascade_base;
   doc["tracker"] = {{"rotation_sigma_rad", {to.rotation_sigma_rad.x(), to.rotation_sigma_rad.y(), to.rotation_sigma_rad.z()}},

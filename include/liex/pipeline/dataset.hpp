@@ -90,6 +90,9 @@ struct RenderedDataset {
   std::deque<DepthImage> crops;
   std::vector<TrainingExample<M>> examples;
   std::vector<typename M::Vector3> starts;  ///< preprocessing's start point per frame (camera frame, mm)
+  /// Seconds the preprocessing (make_object_view on the full rendered frame) took per frame; the
+  /// methods' frames/s count it, since they start from the views.
+  std::vector<double> view_seconds;
   std::vector<std::string> origin;
   std::vector<DepthImage> full_frames;      ///< the first keep_full_frames rendered frames
   int skipped = 0;                          ///< frames whose render held no object (reported, not used)
@@ -112,6 +115,7 @@ RenderedDataset<M> render_dataset(const M& model, const render::RenderSetup& set
     DepthImage crop;
     DepthView view;
     Eigen::Vector3d start = Eigen::Vector3d::Zero();
+    double view_seconds = 0;
     bool ok = false;
   };
   std::vector<Frame> frames(static_cast<std::size_t>(n));
@@ -130,7 +134,9 @@ RenderedDataset<M> render_dataset(const M& model, const render::RenderSetup& set
                       depth);
       if (static_cast<std::size_t>(i) < full.size()) full[static_cast<std::size_t>(i)] = depth;
       try {
+        const auto v0 = std::chrono::steady_clock::now();
         f.view = make_object_view(depth, setup.camera, view_options, ws, f.start);
+        f.view_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - v0).count();
         f.crop = ws.crop;
         f.ok = true;
       } catch (const NoForegroundError&) {
@@ -159,6 +165,7 @@ RenderedDataset<M> render_dataset(const M& model, const render::RenderSetup& set
     ex.truth = PoseCandidate<M>(model, ex.truth_params, ex.truth_scale).frames;
     set.examples.push_back(std::move(ex));
     set.starts.push_back(f.start.template cast<typename M::Scalar>());
+    set.view_seconds.push_back(f.view_seconds);
     set.origin.push_back(poses.origin[static_cast<std::size_t>(i)]);
   }
   if (!o.quiet)

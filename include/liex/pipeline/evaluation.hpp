@@ -33,9 +33,27 @@ struct MethodResult {
   std::vector<float> predicted_error_mm;  ///< the method's own confidence (NaN when it has none)
   JointErrorReport errors;
   double seconds = 0;                     ///< estimation time over the test set (one thread)
-  double fps = 0;
+  double preprocess_seconds = 0;          ///< the test set's preprocessing time (RenderedDataset::view_seconds)
+  double fps = 0;                         ///< frames per second of preprocessing + estimation
   double nodes_per_frame = 0;
 };
+
+/// Total preprocessing time of a data set's frames (0 where it was not recorded).
+template <KinematicModel M>
+double preprocess_seconds(const RenderedDataset<M>& set) {
+  double s = 0;
+  for (double x : set.view_seconds) s += x;
+  return s;
+}
+
+/// Fills seconds, preprocess_seconds and fps from the method's own time over `test`.
+template <KinematicModel M>
+void set_timing(MethodResult& r, const RenderedDataset<M>& test, double method_seconds) {
+  r.seconds = method_seconds;
+  r.preprocess_seconds = preprocess_seconds(test);
+  const double total = r.seconds + r.preprocess_seconds;
+  r.fps = total > 0 ? test.size() / total : 0;
+}
 
 /// Spearman correlation between the metric's scores and the candidates' true mean joint errors.
 struct MetricAgreement {
@@ -45,7 +63,8 @@ struct MetricAgreement {
   int candidates = 0;
 };
 
-/// Runs `estimator` with `options` (threads forced to 1 for the timing) on every test frame.
+/// Runs `estimator` with `options` (threads forced to 1 for the timing) on every test frame. The
+/// frames/s count the frames' preprocessing (timed when the data set was rendered) and the estimate.
 /// Initial poses of frame f are drawn from make_stream(seed, f), so every method sees the same
 /// initial poses. When `agreement` is given, every candidate's score and true error is collected.
 template <KinematicModel M, class L1, class L2>
@@ -90,8 +109,7 @@ MethodResult run_lie_x(const std::string& name, PoseEstimator<M, L1, L2>& estima
     }
   }
   estimator.set_options(saved);
-  r.seconds = seconds;
-  r.fps = seconds > 0 ? test.size() / seconds : 0;
+  set_timing(r, test, seconds);
   r.nodes_per_frame = test.size() > 0 ? static_cast<double>(nodes) / test.size() : 0;
   r.errors = evaluate_joint_errors(truth_sequence(model, test), r.predictions, eval_options);
   if (agreement) {
@@ -122,8 +140,7 @@ MethodResult run_method(const std::string& name, const M& model, const RenderedD
     for (int j = 0; j < model.num_joints(); ++j)
       r.predictions.frame(f).col(j) = positions[static_cast<std::size_t>(j)].template cast<double>();
   }
-  r.seconds = seconds;
-  r.fps = seconds > 0 ? test.size() / seconds : 0;
+  set_timing(r, test, seconds);
   r.nodes_per_frame = test.size() > 0 ? static_cast<double>(nodes) / test.size() : 0;
   r.errors = evaluate_joint_errors(truth_sequence(model, test), r.predictions, eval_options);
   return r;
