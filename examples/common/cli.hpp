@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <liex/io/data_dir.hpp>
 #include <nlohmann/json.hpp>
 
 namespace liex_cli {
@@ -39,14 +40,7 @@ inline void write_json(const std::filesystem::path& path, const nlohmann::ordere
 }
 
 /// The real-data folder: $LIEX_DATA_DIR, else the one configured at build time (../shared/data).
-inline std::filesystem::path data_dir() {
-  if (const char* env = std::getenv("LIEX_DATA_DIR"); env && *env) return env;
-#ifdef LIEX_DEFAULT_DATA_DIR
-  return LIEX_DEFAULT_DATA_DIR;
-#else
-  return "../shared/data";
-#endif
-}
+inline std::filesystem::path data_dir() { return liex::default_data_dir(); }
 
 /// Parses "a,b,c" into numbers; throws with the option name on malformed input.
 template <class T>

@@ -15,6 +15,7 @@
 #include "liex/image/plane_fit.hpp"
 #include "liex/image/preprocess.hpp"
 #include "liex/io/binary.hpp"
+#include "liex/io/data_dir.hpp"
 #include "liex/io/model_file.hpp"
 #include "liex/io/png.hpp"
 #include "liex/io/raw.hpp"

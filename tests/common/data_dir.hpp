@@ -2,20 +2,14 @@
 // benchmarks (no GoogleTest here; test_data.hpp adds the skip macro).
 #pragma once
 
-#include <cstdlib>
 #include <filesystem>
+
+#include <liex/io/data_dir.hpp>
 
 namespace liex_test {
 
 /// The data folder: $LIEX_DATA_DIR if set, else the path configured at build time.
-inline std::filesystem::path data_dir() {
-  if (const char* env = std::getenv("LIEX_DATA_DIR"); env && *env) return env;
-#ifdef LIEX_DEFAULT_DATA_DIR
-  return LIEX_DEFAULT_DATA_DIR;
-#else
-  return "../shared/data";
-#endif
-}
+inline std::filesystem::path data_dir() { return liex::default_data_dir(); }
 
 /// The folder of shipped skeleton JSON files (data/skeletons in the source tree).
 inline std::filesystem::path skeleton_dir() {

@@ -73,7 +73,7 @@ class Cascade {
   }
 
   /// Candidates handled together by apply_batch.
-  static constexpr int kBatch = 16;
+  static constexpr int kBatch = learn::kQueryBatch;
 
   /// apply() on several candidates, with the same results: each stage predicts for up to kBatch
   /// candidates at once (learn::predict_many), so their tree walks overlap. `include_base` false

@@ -93,7 +93,7 @@ class LearnedMetric {
   }
 
   /// Candidates scored together by predict_batch.
-  static constexpr int kBatch = 16;
+  static constexpr int kBatch = learn::kQueryBatch;
 
   /// predict() for several candidates (the same values), up to kBatch at once so that their tree
   /// walks overlap (learn::predict_many). `anchors` is scratch of min(n, kBatch) × num_joints

@@ -127,7 +127,6 @@ class PoseFitter {
     normal_.setZero(np, np);
     damped_.setZero(np, np);
     grad_.setZero(np);
-    neg_grad_.setZero(np);
     step_.setZero(np);
     diag_.setZero(np);
     axes_w_.setZero(3, nd);
@@ -400,9 +399,9 @@ class PoseFitter {
         damped_.diagonal() += lambda * diag_;
         // λ·diag > 0 makes the damped matrix positive definite; a failed factorisation gives a
         // NaN step, which raises λ below.
-        neg_grad_ = -grad_;
         cholesky_.compute(damped_);
-        cholesky_.solve(neg_grad_, step_);
+        cholesky_.solve(grad_, step_);  // (J^T J + λ diag) step = −grad, solved for +grad and negated
+        step_ = -step_;
         if (!step_.allFinite()) {
           lambda *= nu;
           nu *= S(2);
@@ -488,7 +487,7 @@ class PoseFitter {
   Jacobian jac_;
   Residual res_;
   Normal normal_, damped_;
-  Step grad_, neg_grad_, step_, diag_;
+  Step grad_, step_, diag_;
   Axes axes_w_, axes_v_;
   DenseCholesky<S> cholesky_;
 };

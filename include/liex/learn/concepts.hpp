@@ -42,6 +42,11 @@ concept Regressor = requires(const M& m, float* out) {
   m.predict([](const typename M::Feature&) { return 0.0f; }, out);
 };
 
+/// How many queries (candidate poses, particles) the cascade, the learned metric and the tracker's
+/// particle propagation pass to predict_many at once: enough for a forest to keep many tree walks
+/// in flight, few enough for the queries' scratch arrays to live on the stack.
+inline constexpr int kQueryBatch = 16;
+
 /// Predicts `n` queries (query q: evals[q], outputs at out + q·output_dim()) through the learner's
 /// predict_batch when it has one (forests walk all the queries' trees in lockstep), else one
 /// predict per query. Either way the values are those of n predict calls.

@@ -110,7 +110,7 @@ struct PoseParticleTransition {
   double proposal_share = 0.0;
 
   /// Particles propagated together by propagate_block (their tree walks overlap).
-  static constexpr int kBatch = 16;
+  static constexpr int kBatch = learn::kQueryBatch;
 
   void propagate(const PoseParticle<M>& previous, PoseParticle<M>& out, Rng& rng) const {
     start(previous, out, rng);
