@@ -120,9 +120,10 @@ int run(const M& model, liex::render::Species species, const TrackSettings& st) 
   const auto smooth_err = liex::evaluate_joint_errors(truth, smoothed, eval);
   // Frames/s from the depth frame: the preprocessing (object view, timed when the test set was
   // rendered) plus the tracking step.
-  const double preprocess = lp::preprocess_seconds(test);
-  const double fps = seconds + preprocess > 0 ? test.size() / (seconds + preprocess) : 0;
-  const double ms_per_frame = test.size() > 0 ? 1e3 * preprocess / test.size() : 0.0;
+  lp::MethodResult timing;
+  lp::set_timing(timing, test, seconds);
+  const double fps = timing.fps;
+  const double ms_per_frame = lp::preprocess_ms_per_frame(test);
   const auto reinit = tracker.reinitialisations();
 
   std::printf("%s: %d frames of %s\n", name.c_str(), test.size(), test.origin.front().c_str());

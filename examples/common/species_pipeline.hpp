@@ -248,7 +248,7 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
       nlohmann::ordered_json entry;
       entry["mean_joint_error_mm"] = m->errors.mean_joint_error_mm;
       entry["fps"] = m->fps;
-      entry["preprocess_ms_per_frame"] = test.size() > 0 ? 1e3 * m->preprocess_seconds / test.size() : 0.0;
+      entry["preprocess_ms_per_frame"] = lp::preprocess_ms_per_frame(test);
       entry["nodes_per_frame"] = m->nodes_per_frame;
       entry["per_joint_mm"] = e["per_joint_mm"];
       entry["frac_mean_within_mm"] = e["frac_mean_within_mm"];

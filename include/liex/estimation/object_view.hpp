@@ -3,6 +3,9 @@
 // camera's principal point shifted to the crop.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
+
 #include "liex/estimation/pose_features.hpp"
 #include "liex/image/preprocess.hpp"
 
@@ -29,9 +32,16 @@ DepthView make_object_view(const DepthImage& depth, const PinholeCamera<S>& came
   const PixelBox box = PixelBox{fg.box.u0 - o.margin_px, fg.box.v0 - o.margin_px, fg.box.u1 + o.margin_px,
                                 fg.box.v1 + o.margin_px}.clipped(depth.width(), depth.height());
   ws.crop.resize(box.width(), box.height());
-  for (int v = box.v0; v < box.v1; ++v)
-    for (int u = box.u0; u < box.u1; ++u)
-      ws.crop(u - box.u0, v - box.v0) = fg.in_object(u, v) ? depth(u, v) : DepthImage::kInvalid;
+  // The box is clipped to the image, so rows are copied through pointers (mask 1 = object), without
+  // a per-pixel bounds check or branch.
+  const auto frame_w = static_cast<std::size_t>(depth.width());
+  for (int v = box.v0; v < box.v1; ++v) {
+    const std::size_t row = static_cast<std::size_t>(v) * frame_w + static_cast<std::size_t>(box.u0);
+    const float* d = depth.data() + row;
+    const std::uint8_t* m = fg.mask.data() + row;
+    float* c = ws.crop.data() + static_cast<std::size_t>(v - box.v0) * static_cast<std::size_t>(box.width());
+    for (int u = 0; u < box.width(); ++u) c[u] = m[u] ? d[u] : DepthImage::kInvalid;
+  }
   DepthView view;
   view.depth = &ws.crop;
   view.camera = camera.template cast<float>();

@@ -30,6 +30,10 @@
 
 #include <Eigen/Core>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "liex/image/camera.hpp"
 #include "liex/image/depth_image.hpp"
 #include "liex/io/binary.hpp"
@@ -94,6 +98,17 @@ struct DepthView {
   PinholeCamera<float> camera;
 };
 
+namespace pose_features_detail {
+/// `d` where the read counts (`inside` is 1 and d is valid: > 0 and finite), else the background
+/// constant, selected by a bit mask.
+inline float read_or_background(int inside, float d) {
+  const int use = inside & static_cast<int>(d > 0.0f) & static_cast<int>(d < std::numeric_limits<float>::infinity());
+  const std::uint32_t mask = 0u - static_cast<std::uint32_t>(use);
+  return std::bit_cast<float>((std::bit_cast<std::uint32_t>(d) & mask) |
+                              (std::bit_cast<std::uint32_t>(kBackgroundDepth) & ~mask));
+}
+}  // namespace pose_features_detail
+
 /// d_I at the projection of a camera-frame point, or the background constant. Branch-free apart
 /// from the empty-image check: whether a read lands on the object is data-dependent and
 /// unpredictable, and this runs at every node of every tree walk. (The tests are combined as
@@ -112,21 +127,80 @@ inline float depth_at(const DepthImage& image, const PinholeCamera<float>& cam, 
   const int u = static_cast<int>(std::min(w - 1.0f, std::max(0.0f, uf)));
   const int v = static_cast<int>(std::min(h - 1.0f, std::max(0.0f, vf)));
   const float d = image.data()[static_cast<std::size_t>(v) * static_cast<std::size_t>(image.width()) + static_cast<std::size_t>(u)];
-  // DepthImage::valid(d): > 0 and finite.
-  const int use = inside & static_cast<int>(d > 0.0f) & static_cast<int>(d < std::numeric_limits<float>::infinity());
-  const std::uint32_t mask = 0u - static_cast<std::uint32_t>(use);
-  return std::bit_cast<float>((std::bit_cast<std::uint32_t>(d) & mask) |
-                              (std::bit_cast<std::uint32_t>(kBackgroundDepth) & ~mask));
+  return pose_features_detail::read_or_background(inside, d);
 }
 
-/// φ of one feature for one anchor.
-inline float evaluate_pose_feature(const DepthView& view, const FeatureAnchor& a, const PoseIndexedFeature& f) {
+/// φ of one feature for one anchor, the plain form: the reference that the SSE2 form of
+/// evaluate_pose_feature reproduces bit for bit, and its stand-in where SSE2 is not available.
+inline float evaluate_pose_feature_scalar(const DepthView& view, const FeatureAnchor& a, const PoseIndexedFeature& f) {
   const Eigen::Vector3f u(f.u[0], f.u[1], f.u[2]), v(f.v[0], f.v[1], f.v[2]);
   const Eigen::Vector3f pu = a.position + a.scale * (a.rotation * u);
   if (f.kind == PoseFeatureKind::surface) return depth_at(*view.depth, view.camera, pu) - pu.z();
   const Eigen::Vector3f pv = a.position + a.scale * (a.rotation * v);
   return depth_at(*view.depth, view.camera, pu) - depth_at(*view.depth, view.camera, pv);
 }
+
+#if defined(__SSE2__)
+namespace pose_features_detail {
+/// position + scale·(R·o) in lanes 0–2 (lane 3 is not used) from the scaled columns s·R_k, with the
+/// float operations of the Eigen expression in its order: Eigen folds the scalar into the matrix,
+/// (s·R_ik)·o_k, and sums a row of a 3 × 3 product as t0 + (t1 + t2).
+inline __m128 offset_point(__m128 sc0, __m128 sc1, __m128 sc2, __m128 position, const float* o) {
+  return _mm_add_ps(position, _mm_add_ps(_mm_mul_ps(sc0, _mm_set1_ps(o[0])),
+                                         _mm_add_ps(_mm_mul_ps(sc1, _mm_set1_ps(o[1])), _mm_mul_ps(sc2, _mm_set1_ps(o[2])))));
+}
+}  // namespace pose_features_detail
+
+/// φ of one feature for one anchor. Both offset points and both projections are computed four
+/// lanes at a time (the node test of every tree walk; it was most of a tracking step), with the
+/// same float operations in the same order as evaluate_pose_feature_scalar, so the values are
+/// identical (a test checks it) — including NaN poses and reads off the image or the object.
+inline float evaluate_pose_feature(const DepthView& view, const FeatureAnchor& a, const PoseIndexedFeature& f) {
+  using pose_features_detail::offset_point;
+  const DepthImage& image = *view.depth;
+  if (image.empty()) return evaluate_pose_feature_scalar(view, a, f);
+  // Columns of the column-major rotation; each load stays inside the matrix (the third is loaded
+  // from element 5 and turned so that lanes 0–2 hold column 2).
+  const float* r = a.rotation.data();
+  const __m128 scale = _mm_set1_ps(a.scale);
+  const __m128 r5 = _mm_loadu_ps(r + 5);
+  const __m128 sc0 = _mm_mul_ps(scale, _mm_loadu_ps(r)), sc1 = _mm_mul_ps(scale, _mm_loadu_ps(r + 3));
+  const __m128 sc2 = _mm_mul_ps(scale, _mm_shuffle_ps(r5, r5, _MM_SHUFFLE(0, 3, 2, 1)));
+  const __m128 position = _mm_setr_ps(a.position.x(), a.position.y(), a.position.z(), 0.0f);
+  const __m128 pu = offset_point(sc0, sc1, sc2, position, f.u);
+  const __m128 pv = offset_point(sc0, sc1, sc2, position, f.v);
+  // Lanes (x_u, y_u, x_v, y_v) and their depths (z_u, z_u, z_v, z_v).
+  const __m128 xy = _mm_movelh_ps(pu, pv);
+  const __m128 z = _mm_shuffle_ps(pu, pv, _MM_SHUFFLE(2, 2, 2, 2));
+  const __m128 z_min = _mm_set1_ps(1e-3f);
+  // 1 / std::max(z, 1e-3f): max(z_min, z) keeps a NaN z as std::max does.
+  const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_max_ps(z_min, z));
+  const auto& cam = view.camera;
+  const __m128 uv = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(_mm_setr_ps(cam.fx, cam.fy, cam.fx, cam.fy), xy), inv),
+                               _mm_setr_ps(cam.cx, cam.cy, cam.cx, cam.cy));
+  const float w = static_cast<float>(image.width()), h = static_cast<float>(image.height());
+  const __m128 size = _mm_setr_ps(w, h, w, h), zero = _mm_setzero_ps();
+  // z > 1e-3, 0 ≤ u < w and 0 ≤ v < h per read (a NaN fails every test).
+  const int in = _mm_movemask_ps(
+      _mm_and_ps(_mm_cmpgt_ps(z, z_min), _mm_and_ps(_mm_cmpge_ps(uv, zero), _mm_cmplt_ps(uv, size))));
+  // Clamped into the image as depth_at does: max(uv, 0) sends NaN to 0 like std::max(0, uv).
+  const __m128i px = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(uv, zero), _mm_sub_ps(size, _mm_set1_ps(1.0f))));
+  alignas(16) std::int32_t q[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(q), px);
+  const auto stride = static_cast<std::size_t>(image.width());
+  const float* data = image.data();
+  const float du = pose_features_detail::read_or_background(static_cast<int>((in & 3) == 3),
+      data[static_cast<std::size_t>(q[1]) * stride + static_cast<std::size_t>(q[0])]);
+  if (f.kind == PoseFeatureKind::surface) return du - _mm_cvtss_f32(z);
+  const float dv = pose_features_detail::read_or_background(static_cast<int>((in & 12) == 12),
+      data[static_cast<std::size_t>(q[3]) * stride + static_cast<std::size_t>(q[2])]);
+  return du - dv;
+}
+#else
+inline float evaluate_pose_feature(const DepthView& view, const FeatureAnchor& a, const PoseIndexedFeature& f) {
+  return evaluate_pose_feature_scalar(view, a, f);
+}
+#endif
 
 /// Draws one candidate feature.
 inline PoseIndexedFeature sample_pose_feature(const OffsetSampling& s, Rng& rng) {

@@ -46,6 +46,12 @@ double preprocess_seconds(const RenderedDataset<M>& set) {
   return s;
 }
 
+/// Mean preprocessing time per frame of a data set (ms; 0 for an empty set).
+template <KinematicModel M>
+double preprocess_ms_per_frame(const RenderedDataset<M>& set) {
+  return set.size() > 0 ? 1e3 * preprocess_seconds(set) / set.size() : 0.0;
+}
+
 /// Fills seconds, preprocess_seconds and fps from the method's own time over `test`.
 template <KinematicModel M>
 void set_timing(MethodResult& r, const RenderedDataset<M>& test, double method_seconds) {
