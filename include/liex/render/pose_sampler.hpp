@@ -18,9 +18,12 @@
 //        until its lowest surface point is 3 mm above the floor (legs are not modelled); the centroid
 //        stays within ±240 mm of the optical axis in x and y (the real arena tracks span ±233 mm).
 //  hand  s ∈ [0.9, 1.1]; palm depth ∈ [550, 950] mm (NYU hands); base pitch ∈ ±40 and roll (about
-//        the palm's long axis) ∈ ±180, so palm and back of the hand both face the camera; fingers:
-//        mcp flexion ∈ [−10, 90], abduction ∈ ±15, pip ∈ [0, 100], dip = (2/3)·pip ± 10; thumb:
-//        cmc flexion ∈ [−10, 50], cmc abduction ∈ [−20, 40], mcp ∈ [0, 60], ip ∈ [0, 80].
+//        the palm's long axis) ∈ ±60: the palm faces the camera, tilted, as in the NYU frames (the
+//        200 labelled NYU test frames, fitted rigidly, span pitch 10…40 and roll −15…19; ±60 is three
+//        times that, and the back of the hand, |roll| > 90, which NYU does not show, is left out;
+//        until session 7 the roll was ±180, palm and back alike); fingers: mcp flexion ∈ [−10, 90],
+//        abduction ∈ ±15, pip ∈ [0, 100], dip = (2/3)·pip ± 10; thumb: cmc flexion ∈ [−10, 50],
+//        cmc abduction ∈ [−20, 40], mcp ∈ [0, 60], ip ∈ [0, 80].
 #pragma once
 
 #include <algorithm>
@@ -77,7 +80,7 @@ struct MousePoseRanges {
 struct HandPoseRanges {
   Range scale{0.9, 1.1};
   Range depth{550.0, 950.0};
-  double pitch_deg = 40, roll_deg = 180;
+  double pitch_deg = 40, roll_deg = 60;
   Range mcp_deg{-10.0, 90.0}, pip_deg{0.0, 100.0};
   double abduction_deg = 15, dip_jitter_deg = 10;
   Range thumb_cmc_flex_deg{-10.0, 50.0}, thumb_cmc_abd_deg{-20.0, 40.0}, thumb_mcp_deg{0.0, 60.0},
@@ -110,6 +113,19 @@ class RandomPoseSource {
   MousePoseRanges mouse;
   HandPoseRanges hand;
 
+  /// Facing the camera (object z → camera −z, object y → image up), then in-plane rotation φ, then
+  /// the object-frame tilts (pitch about x, roll about y): the base orientation of every sample.
+  static SO3d facing(double phi, double pitch, double roll) {
+    return SO3d::rot_z(phi) * SO3d::rot_x(std::numbers::pi) * SO3d::rot_x(pitch) * SO3d::rot_y(roll);
+  }
+  /// The tilts (pitch, roll) in degrees of a base rotation r = camera_R_base = facing(φ, pitch, roll)
+  /// for any φ (pitch ∈ [−90, 90], roll ∈ (−180, 180]): the camera-z row of the rotation is
+  /// (cos p·sin r, −sin p, −cos p·cos r), whatever the in-plane turn.
+  static Eigen::Vector2d tilt_deg(const Eigen::Matrix3d& r) {
+    const double deg = 180.0 / std::numbers::pi;
+    return {std::asin(std::clamp(-r(2, 1), -1.0, 1.0)) * deg, std::atan2(r(2, 0), -r(2, 2)) * deg};
+  }
+
   Species species() const { return species_; }
   static int joints(Species s) {
     return s == Species::fish ? FishTopology::num_joints
@@ -134,11 +150,6 @@ class RandomPoseSource {
     return rad(uniform<double>(g, -deg, deg));
   }
 
-  /// Facing the camera (object z → camera −z, object y → image up), then in-plane rotation φ, then
-  /// the object-frame tilts (pitch about x, roll about y).
-  static SO3d facing(double phi, double pitch, double roll) {
-    return SO3d::rot_z(phi) * SO3d::rot_x(std::numbers::pi) * SO3d::rot_x(pitch) * SO3d::rot_y(roll);
-  }
 
   template <class M, class Gen>
   void finish(const M& model, typename M::Params& params, const SO3d& rot, double depth, double floor_gap,
