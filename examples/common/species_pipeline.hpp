@@ -12,6 +12,7 @@
 #include <fstream>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <liex/estimation/serialize.hpp>
@@ -20,6 +21,7 @@
 #include <liex/pipeline/presets.hpp>
 
 #include "common/cli.hpp"
+#include "common/nyu_frame.hpp"
 #include "common/report_json.hpp"
 #if LIEX_WITH_CNN
 #include "baselines/cnn_method.hpp"
@@ -341,6 +343,19 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
                   estimator ? "model.liexmodel, " : "",
                   estimator ? ", overlay_*.png, candidates_frame0.{png,svg,csv}" : "",
                   doc["outputs"].contains("cnn_loss") ? ", cnn_loss.svg" : "");
+    }
+    if constexpr (std::is_same_v<M, liex::HandSkeleton>) {
+      // The estimate on a real NYU frame (the rendered test set above comes from the pose sampler).
+      const auto nyu = estimator ? estimate_nyu_frame1(*estimator, model, s.out) : std::nullopt;
+      if (nyu) {
+        std::printf("real NYU test frame 1 (nyu/depth_1_0000001.png): 14-joint mean error %.2f mm, predicted %.2f mm "
+                    "(%d object pixels)%s\n",
+                    nyu->mean_joint_error_mm, static_cast<double>(nyu->predicted_error_mm), nyu->object_pixels,
+                    s.out.empty() ? "" : "; overlay nyu_frame1.png");
+        doc["nyu_frame1"] = {{"mean_joint_error_mm", nyu->mean_joint_error_mm},
+                             {"predicted_error_mm", nyu->predicted_error_mm},
+                             {"object_pixels", nyu->object_pixels}};
+      }
     }
     doc["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     if (!s.json.empty()) {
