@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -346,7 +347,12 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     }
     if constexpr (std::is_same_v<M, liex::HandSkeleton>) {
       // The estimate on a real NYU frame (the rendered test set above comes from the pose sampler).
-      const auto nyu = estimator ? estimate_nyu_frame1(*estimator, model, s.out) : std::nullopt;
+      std::optional<NyuFrameResult> nyu;
+      try {
+        if (estimator) nyu = estimate_nyu_frame1(*estimator, model, s.out);
+      } catch (const std::exception& e) {  // the model and the tables above are kept
+        std::fprintf(stderr, "warning: real NYU test frame 1 not estimated: %s\n", e.what());
+      }
       if (nyu) {
         std::printf("real NYU test frame 1 (nyu/depth_1_0000001.png): 14-joint mean error %.2f mm, predicted %.2f mm "
                     "(%d object pixels)%s\n",

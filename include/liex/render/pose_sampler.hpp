@@ -150,7 +150,6 @@ class RandomPoseSource {
     return rad(uniform<double>(g, -deg, deg));
   }
 
-
   template <class M, class Gen>
   void finish(const M& model, typename M::Params& params, const SO3d& rot, double depth, double floor_gap,
               bool lift_only, double arena, Gen& gen) {
