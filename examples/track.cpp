@@ -120,9 +120,7 @@ int run(const M& model, liex::render::Species species, const TrackSettings& st) 
   const auto smooth_err = liex::evaluate_joint_errors(truth, smoothed, eval);
   // Frames/s from the depth frame: the preprocessing (object view, timed when the test set was
   // rendered) plus the tracking step.
-  lp::MethodResult timing;
-  lp::set_timing(timing, test, seconds);
-  const double fps = timing.fps;
+  const double fps = lp::frames_per_second(test, seconds);
   const double ms_per_frame = lp::preprocess_ms_per_frame(test);
   const auto reinit = tracker.reinitialisations();
 

@@ -3,7 +3,6 @@
 // with the community protocol (uvd → xyz with the NYU Kinect intrinsics, mean 3D distance).
 #pragma once
 
-#include <cstdio>
 #include <filesystem>
 #include <optional>
 
@@ -47,10 +46,14 @@ std::optional<NyuFrameResult> estimate_nyu_frame1(const Estimator& estimator, co
   NyuFrameResult result;
   result.object_pixels = ws.view.foreground.pixel_count;
   result.predicted_error_mm = r.predicted_error_mm;
+  // The protocol's evaluation (liex-eval's) of this one frame: estimate and label in NYU order.
   const auto& nyu = liex::HandTopology::nyu14;
-  for (std::size_t k = 0; k < nyu.size(); ++k)
-    result.mean_joint_error_mm += (r.positions[static_cast<std::size_t>(nyu[k])] - labels.joint(0, static_cast<int>(k))).norm();
-  result.mean_joint_error_mm /= static_cast<double>(nyu.size());
+  auto truth = liex::PoseSequence::zeros(1, static_cast<int>(nyu.size())), estimate = truth;
+  for (std::size_t k = 0; k < nyu.size(); ++k) {
+    truth.frame(0).col(static_cast<Eigen::Index>(k)) = labels.joint(0, static_cast<int>(k));
+    estimate.frame(0).col(static_cast<Eigen::Index>(k)) = r.positions[static_cast<std::size_t>(nyu[k])];
+  }
+  result.mean_joint_error_mm = liex::evaluate_joint_errors(truth, estimate).mean_joint_error_mm;
   if (!out.empty()) {
     const auto box = liex::pipeline::joints_box(model, camera, {r.positions});
     liex::write_rgb_png(out / "nyu_frame1.png",

@@ -52,13 +52,19 @@ double preprocess_ms_per_frame(const RenderedDataset<M>& set) {
   return set.size() > 0 ? 1e3 * preprocess_seconds(set) / set.size() : 0.0;
 }
 
+/// Frames per second from the depth frame: `test`'s preprocessing plus a method's own time over it.
+template <KinematicModel M>
+double frames_per_second(const RenderedDataset<M>& test, double method_seconds) {
+  const double total = method_seconds + preprocess_seconds(test);
+  return total > 0 ? test.size() / total : 0;
+}
+
 /// Fills seconds, preprocess_seconds and fps from the method's own time over `test`.
 template <KinematicModel M>
 void set_timing(MethodResult& r, const RenderedDataset<M>& test, double method_seconds) {
   r.seconds = method_seconds;
   r.preprocess_seconds = preprocess_seconds(test);
-  const double total = r.seconds + r.preprocess_seconds;
-  r.fps = total > 0 ? test.size() / total : 0;
+  r.fps = frames_per_second(test, method_seconds);
 }
 
 /// Spearman correlation between the metric's scores and the candidates' true mean joint errors.
