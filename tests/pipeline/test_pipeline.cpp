@@ -128,6 +128,14 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   lp::apply_override(c, "K_t=7");
   lp::apply_override(c, "cascade.leaf=mean");
   lp::apply_override(c, "metric.patch=30");
+  lp::apply_override(c, "perturb.shift=4.5");
+  lp::apply_override(c, "perturb.turn=0.5");
+  lp::apply_override(c, "perturb.joint=0.2");
+  lp::apply_override(c, "perturb.flip=0.1");
+  EXPECT_DOUBLE_EQ(c.training.metric.perturbation.translation_mm, 4.5);
+  EXPECT_DOUBLE_EQ(c.training.metric.perturbation.rotation_rad, 0.5);
+  EXPECT_DOUBLE_EQ(c.training.metric.perturbation.joint_rad, 0.2);
+  EXPECT_DOUBLE_EQ(c.training.metric.perturbation.uniform_rotation, 0.1);
   EXPECT_EQ(c.training.metric_forest.trees, 17);
   EXPECT_EQ(c.estimator.candidates, 7);
   EXPECT_EQ(c.training.cascade_forest.tree.leaf_mode, liex::learn::LeafMode::mean);

@@ -170,7 +170,9 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
 
 
 /// Overrides one parameter of `c` from "key=value" (the --set option of the species programs).
-/// Keys: K, K_t, C, both_faces (0/1), patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations, train.stride, test.stride,
+/// Keys: K, K_t, C, both_faces (0/1), patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations,
+/// perturb.{shift,turn,joint,flip} (the metric's PerturbationOptions: translation_mm, rotation_rad,
+/// joint_rad, uniform_rotation), train.stride, test.stride,
 /// train.frames, test.frames, and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
 /// with leaf = mean | mode, {cascade,metric}.surface (share of surface-relative tests), rf (0/1:
 /// run the RF baseline), liex (0/1: 0 runs the baselines only), rf.{f1,f2}.{trees,depth,features}, cnn (0/1: run the CNN baseline where built)
@@ -209,6 +211,10 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   else if (key == "holdout") t.metric_holdout = number();
   else if (key == "outputs") t.metric_outputs_per_image = integer();
   else if (key == "perturbations") t.metric.perturbations_per_image = integer();
+  else if (key == "perturb.shift") t.metric.perturbation.translation_mm = number();
+  else if (key == "perturb.turn") t.metric.perturbation.rotation_rad = number();
+  else if (key == "perturb.joint") t.metric.perturbation.joint_rad = number();
+  else if (key == "perturb.flip") t.metric.perturbation.uniform_rotation = number();
   else if (key == "train.stride") c.data.train_stride = integer();
   else if (key == "test.stride") c.data.test_stride = integer();
   else if (key == "train.frames") c.data.train_frames = integer();
