@@ -89,6 +89,12 @@ void plan_poses(const M& model, const liex::pipeline::PipelineConfig& c, const S
   if (!train_files.empty()) {
     train = lp::poses_from_files(c.species, model, train_files, so, c.data.train_stride, c.data.train_frames);
     source = "train: files";
+    if (c.data.train_sampled > 0) {
+      const auto extra = lp::poses_from_sampler(setup, c.data.train_sampled, liex::mix_seed(s.seed ^ 0xA06Dull));
+      train.samples.insert(train.samples.end(), extra.samples.begin(), extra.samples.end());
+      train.origin.insert(train.origin.end(), extra.origin.begin(), extra.origin.end());
+      source += " + " + std::to_string(c.data.train_sampled) + " sampled";
+    }
   } else {
     train = lp::poses_from_sampler(setup, sampled_train, liex::mix_seed(s.seed ^ 0x7A11ull));
     source = "train: pose sampler";
@@ -105,9 +111,11 @@ void plan_poses(const M& model, const liex::pipeline::PipelineConfig& c, const S
   }
 }
 
-/// Writes per-frame errors of every method as CSV.
+/// Writes per-frame errors of every method as CSV, and `confidence`'s predicted error (Lie-X's; the
+/// last method when null).
 inline void write_frame_errors(const std::filesystem::path& path, const std::vector<const liex::pipeline::MethodResult*>& ms,
-                               const std::vector<std::string>& origin) {
+                               const std::vector<std::string>& origin, const liex::pipeline::MethodResult* confidence) {
+  if (!confidence) confidence = ms.back();
   std::ofstream f(path);
   if (!f) throw std::runtime_error(path.string() + ": cannot open for writing");
   f << "frame,origin";
@@ -116,7 +124,7 @@ inline void write_frame_errors(const std::filesystem::path& path, const std::vec
   for (std::size_t i = 0; i < origin.size(); ++i) {
     f << i << ',' << origin[i];
     for (const auto* m : ms) f << ',' << m->errors.per_frame_mean_mm[i];
-    f << ',' << ms.back()->predicted_error_mm[i] << '\n';
+    f << ',' << confidence->predicted_error_mm[i] << '\n';
   }
 }
 
@@ -184,12 +192,17 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     single.candidates = 1;
     auto average = c.estimator;
     average.selection = liex::CandidateSelection::average;
-    lp::MethodResult r_single, r_average, r_liex, r_rf;
+    auto consensus = c.estimator;
+    consensus.selection = liex::CandidateSelection::metric_consensus;
+    consensus.consensus_fraction = c.consensus_fraction;
+    const bool run_consensus = c.consensus_fraction > 0;
+    lp::MethodResult r_single, r_average, r_liex, r_consensus, r_rf;
     lp::MetricAgreement agreement;
     if (estimator) {
       r_single = lp::run_lie_x("liex_single_init", *estimator, single, test, test_seed, eval);
       r_average = lp::run_lie_x("liex_no_metric", *estimator, average, test, test_seed, eval);
       r_liex = lp::run_lie_x("liex", *estimator, c.estimator, test, test_seed, eval, &agreement);
+      if (run_consensus) r_consensus = lp::run_lie_x("liex_consensus", *estimator, consensus, test, test_seed, eval);
     }
     std::vector<const lp::MethodResult*> methods;
     std::vector<std::string> labels;
@@ -215,6 +228,10 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     if (estimator) {
       for (const auto* m : {&r_single, &r_average, &r_liex}) methods.push_back(m);
       for (const char* l : {"Lie-X w/o multiple initial poses", "Lie-X w/o learned metric", "Lie-X"}) labels.push_back(l);
+      if (run_consensus) {
+        methods.push_back(&r_consensus);
+        labels.push_back("Lie-X, metric consensus (beyond)");
+      }
     }
 
     std::printf("%s, preset %s: %d training frames, %d test frames (%s; %d + %d frames without an object skipped)\n",
@@ -282,6 +299,8 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     }
     doc["parameters"] = {{"K", c.training.initial_poses},
                          {"K_t", c.estimator.candidates},
+                         {"consensus_fraction", c.consensus_fraction},
+                         {"train_sampled", c.data.train_sampled},
                          {"C", c.training.cascade.rounds},
                          {"cascade_trees", c.training.cascade_forest.trees},
                          {"cascade_depth", c.training.cascade_forest.tree.max_depth},
@@ -302,7 +321,7 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
       const std::filesystem::path out = s.out;
       std::filesystem::create_directories(out);
       liex::write_svg(out / "cdf.svg", lp::cdf_plot(name + " (" + s.preset + "): cumulative mean joint error", methods));
-      write_frame_errors(out / "frame_errors.csv", methods, test.origin);
+      write_frame_errors(out / "frame_errors.csv", methods, test.origin, estimator ? &r_liex : nullptr);
       // Overlays of the first test frames: truth green, Lie-X yellow.
       for (std::size_t f = 0; estimator && f < test.full_frames.size() && f < static_cast<std::size_t>(test.size()); ++f) {
         auto truth = liex::make_joint_array<typename M::Vector3>(model, M::Vector3::Zero());

@@ -122,8 +122,19 @@ TEST(Estimation, MouseCascadeAndMetricBeatTheirAblations) {
   auto average = eo;
   average.selection = liex::CandidateSelection::average;
   const double average_err = evaluate(average);
-  std::printf("mouse (300 train / 40 test): initial %.2f mm, K_t=1 %.2f mm, average %.2f mm, Lie-X %.2f mm\n",
-              init_err, single_err, average_err, liex_err);
+  // The consensus selection spans both: all candidates is the average, one is the metric's pick.
+  auto consensus = eo;
+  consensus.selection = liex::CandidateSelection::metric_consensus;
+  consensus.consensus_fraction = 1.0;
+  EXPECT_NEAR(evaluate(consensus), average_err, 1e-9);
+  consensus.consensus_fraction = 0.1;  // 1 of K_t = 10
+  EXPECT_NEAR(evaluate(consensus), liex_err, 1e-9);
+  consensus.consensus_fraction = 0.3;
+  const double consensus_err = evaluate(consensus);
+  std::printf("mouse (300 train / 40 test): initial %.2f mm, K_t=1 %.2f mm, average %.2f mm, Lie-X %.2f mm, "
+              "consensus of 3 %.2f mm\n",
+              init_err, single_err, average_err, liex_err, consensus_err);
+  EXPECT_LT(consensus_err, single_err);
   // Measured with these small settings: initial 20.0, K_t=1 15.4, average 12.6, Lie-X 11.6 mm,
   // oracle 4.9 mm — the metric is what limits this configuration (it still confuses some
   // head/tail-reversed candidates). Asserted: the pipeline roughly halves the initial error and

@@ -326,6 +326,26 @@ TEST(ModelFileValidation, RejectsStagesAndOptionsOutOfRange) {
   EXPECT_EQ(back.view.foreground.plane_mode, liex::BackgroundPlane::fit_border);
   EXPECT_EQ(back.view.foreground.connectivity, liex::Connectivity::four);
   EXPECT_EQ(back.view.foreground.plane_fit.seed, 99u);
+  // The consensus selection carries its share.
+  o.selection = liex::CandidateSelection::metric_consensus;
+  o.consensus_fraction = 0.375;
+  {
+    liex::ByteWriter wc;
+    liex::write_estimator_options(wc, o);
+    EXPECT_EQ(wc.bytes().size(), w.bytes().size() + sizeof(double));
+    liex::ByteReader rc(wc.bytes(), "opts");
+    const auto c = liex::read_estimator_options(rc);
+    rc.expect_end();
+    EXPECT_EQ(c.selection, liex::CandidateSelection::metric_consensus);
+    EXPECT_EQ(c.consensus_fraction, 0.375);
+    EXPECT_EQ(c.candidates, 17);
+  }
+  o.consensus_fraction = 0;
+  EXPECT_NE(liex::validate_estimator_options(o).find("consensus fraction"), std::string::npos);
+  o.consensus_fraction = 1.5;
+  EXPECT_NE(liex::validate_estimator_options(o).find("consensus fraction"), std::string::npos);
+  o.consensus_fraction = 0.25;
+  o.selection = liex::CandidateSelection::average;
   o.candidates = 0;
   EXPECT_NE(liex::validate_estimator_options(o).find("candidates K_t 0"), std::string::npos);
   o.candidates = 4;

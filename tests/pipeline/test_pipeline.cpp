@@ -136,6 +136,13 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   EXPECT_DOUBLE_EQ(c.training.metric.perturbation.rotation_rad, 0.5);
   EXPECT_DOUBLE_EQ(c.training.metric.perturbation.joint_rad, 0.2);
   EXPECT_DOUBLE_EQ(c.training.metric.perturbation.uniform_rotation, 0.1);
+  EXPECT_DOUBLE_EQ(c.consensus_fraction, 0.25);
+  lp::apply_override(c, "consensus=0.5");
+  EXPECT_DOUBLE_EQ(c.consensus_fraction, 0.5);
+  EXPECT_THROW(lp::apply_override(c, "consensus=1.5"), std::invalid_argument);
+  lp::apply_override(c, "train.sampled=300");
+  EXPECT_EQ(c.data.train_sampled, 300);
+  EXPECT_THROW(lp::apply_override(c, "train.sampled=-1"), std::invalid_argument);
   EXPECT_EQ(c.training.metric_forest.trees, 17);
   EXPECT_EQ(c.estimator.candidates, 7);
   EXPECT_EQ(c.training.cascade_forest.tree.leaf_mode, liex::learn::LeafMode::mean);

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <numeric>
 #include <span>
 #include <memory>
 #include <vector>
@@ -15,13 +17,19 @@
 namespace liex {
 
 enum class CandidateSelection {
-  learned_metric,  ///< Lie-X: the candidate of lowest predicted error
-  average,         ///< ablation "w/o learned metric": joint-wise 3D mean of the candidates
+  learned_metric,    ///< Lie-X: the candidate of lowest predicted error
+  average,           ///< ablation "w/o learned metric": joint-wise 3D mean of the candidates
+  metric_consensus,  ///< beyond the paper: joint-wise 3D mean of the candidates the metric ranks best
 };
 
 struct EstimatorOptions {
   int candidates = 40;  ///< K_t (1 = the ablation "w/o multiple initial poses")
   CandidateSelection selection = CandidateSelection::learned_metric;
+  /// metric_consensus: the share of the K_t candidates (those of lowest predicted error, at least
+  /// one) whose joint positions are averaged. The metric rejects the wrong-way-round and stuck
+  /// candidates; the mean of the survivors cancels their independent per-candidate noise, which a
+  /// single pick keeps.
+  double consensus_fraction = 0.25;
   InitialPoseOptions initial;
   ObjectViewOptions view;
   int threads = 1;  ///< > 1: candidates in parallel
@@ -31,9 +39,9 @@ template <KinematicModel M>
 struct EstimateResult {
   using Scalar = typename M::Scalar;
   JointArray<M, typename M::Vector3> positions;  ///< camera frame, mm
-  typename M::Params params;                     ///< the chosen candidate's (meaningless for `average`)
+  typename M::Params params;                     ///< the best-scored candidate's (not the averaged pose's)
   Scalar scale = 1;
-  float predicted_error_mm = 0;                  ///< R_m's prediction for the returned pose
+  float predicted_error_mm = 0;                  ///< R_m's prediction for the returned pose (consensus: the averaged candidates' mean)
   int chosen = -1;
   std::size_t nodes_visited = 0;
 };
@@ -44,6 +52,7 @@ struct EstimatorWorkspace {
   ObjectViewWorkspace view;
   std::vector<PoseCandidate<M>> candidates;
   std::vector<float> scores;
+  std::vector<int> order;  ///< candidate indices (metric_consensus)
   std::vector<FeatureAnchor> anchors;  ///< candidates × joints
   std::vector<PoseCandidate<M>*> pointers;  ///< into candidates (the batched cascade's input)
   std::vector<std::size_t> visited;         ///< per chunk of candidates
@@ -131,6 +140,29 @@ class PoseEstimator {
       for (const auto& c : ws.candidates)
         for (int j = 0; j < joints; ++j) r.positions[static_cast<std::size_t>(j)] += c.position(j);
       for (auto& p : r.positions) p /= static_cast<typename M::Scalar>(k);
+    } else if (options_.selection == CandidateSelection::metric_consensus && k > 1) {
+      const int n = std::clamp(static_cast<int>(std::lround(options_.consensus_fraction * k)), 1, k);
+      // The n lowest predicted errors; ties (and NaN scores, ranked last) are broken by index, so
+      // the chosen set does not depend on the partition's internal order.
+      ws.order.resize(static_cast<std::size_t>(k));
+      std::iota(ws.order.begin(), ws.order.end(), 0);
+      const auto& sc = ws.scores;
+      std::nth_element(ws.order.begin(), ws.order.begin() + (n - 1), ws.order.end(), [&sc](int a, int b) {
+        const float x = sc[static_cast<std::size_t>(a)], y = sc[static_cast<std::size_t>(b)];
+        const bool xn = std::isnan(x), yn = std::isnan(y);
+        if (xn != yn) return yn;
+        if (!xn && x != y) return x < y;
+        return a < b;
+      });
+      double predicted = 0;
+      for (int i = 0; i < n; ++i) {
+        const int c = ws.order[static_cast<std::size_t>(i)];
+        for (int j = 0; j < joints; ++j)
+          r.positions[static_cast<std::size_t>(j)] += ws.candidates[static_cast<std::size_t>(c)].position(j);
+        predicted += ws.scores[static_cast<std::size_t>(c)];
+      }
+      for (auto& p : r.positions) p /= static_cast<typename M::Scalar>(n);
+      r.predicted_error_mm = static_cast<float>(predicted / n);
     } else {
       for (int j = 0; j < joints; ++j) r.positions[static_cast<std::size_t>(j)] = chosen.position(j);
     }

@@ -41,6 +41,9 @@ struct DataPlan {
   int train_stride = 1, test_stride = 1;             ///< keep every n-th frame of the files
   int train_frames = 0, test_frames = 0;             ///< cap (files) or count (sampler); 0 = no cap
   double to_mm = 1.0;                                ///< file units → mm
+  /// Beyond the paper: this many poses from the species' pose sampler are added to training poses
+  /// read from files (augmentation: the sampler covers postures a few real tracks may rarely show).
+  int train_sampled = 0;
 };
 
 /// The CNN baseline's size and schedule (examples/baselines, docs/cnn-baseline.md). Plain numbers:
@@ -66,6 +69,10 @@ struct PipelineConfig {
   ObjectViewOptions view;
   LieXTrainingOptions training;
   EstimatorOptions estimator;  ///< K_t and the candidate selection at test time
+  /// Beyond the paper: the share of the K_t candidates averaged by the extra row "Lie-X, metric
+  /// consensus" (CandidateSelection::metric_consensus); 0 leaves the row out. Fixed a priori at a
+  /// quarter, not chosen on test results.
+  double consensus_fraction = 0.25;
   baseline::RFBaselineParams rf;  ///< the RF baseline (F1 7 trees, F2 12 trees, depth 20 except in quick)
   bool run_rf = true;
   bool run_liex = true;  ///< false: the baselines only (no Lie-X training, rows or model file)
@@ -170,10 +177,10 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
 
 
 /// Overrides one parameter of `c` from "key=value" (the --set option of the species programs).
-/// Keys: K, K_t, C, both_faces (0/1), patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations,
+/// Keys: K, K_t, consensus (share of K_t averaged by the consensus row, 0 = no row), C, both_faces (0/1), patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations,
 /// perturb.{shift,turn,joint,flip} (the metric's PerturbationOptions: translation_mm, rotation_rad,
 /// joint_rad, uniform_rotation), train.stride, test.stride,
-/// train.frames, test.frames, and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
+/// train.frames, test.frames, train.sampled (sampler poses added to file poses), and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
 /// with leaf = mean | mode, {cascade,metric}.surface (share of surface-relative tests), rf (0/1:
 /// run the RF baseline), liex (0/1: 0 runs the baselines only), rf.{f1,f2}.{trees,depth,features}, cnn (0/1: run the CNN baseline where built)
 /// and cnn.{epochs,input,width,fc,batch,lr,wd,dropout,scale,threads} (scale: fixed target unit in mm, 0 = crop
@@ -198,6 +205,11 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   auto& t = c.training;
   if (key == "K") t.initial_poses = integer();
   else if (key == "K_t") c.estimator.candidates = integer();
+  else if (key == "consensus") {
+    c.consensus_fraction = number();
+    if (!(c.consensus_fraction >= 0 && c.consensus_fraction <= 1))
+      throw std::invalid_argument("--set consensus: '" + value + "' is not a share in [0, 1] (0: no consensus row)");
+  }
   else if (key == "C") t.cascade.rounds = integer();
   else if (key == "patch") preset_detail::patch(c, static_cast<float>(number()));
   else if (key == "cascade.surface") t.cascade.sampling.surface_fraction = static_cast<float>(number());
@@ -218,6 +230,10 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   else if (key == "train.stride") c.data.train_stride = integer();
   else if (key == "test.stride") c.data.test_stride = integer();
   else if (key == "train.frames") c.data.train_frames = integer();
+  else if (key == "train.sampled") {
+    c.data.train_sampled = integer();
+    if (c.data.train_sampled < 0) throw std::invalid_argument("--set train.sampled: '" + value + "' is negative");
+  }
   else if (key == "test.frames") c.data.test_frames = integer();
   else if (key == "rf") c.run_rf = integer() != 0;
   else if (key == "liex") c.run_liex = integer() != 0;
