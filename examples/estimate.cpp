@@ -39,7 +39,8 @@ using Forest = liex::learn::RandomForestRegressor<liex::PoseIndexedFeature>;
 using Ferns = liex::learn::RandomFernRegressor<liex::PoseIndexedFeature>;
 
 struct Args {
-  std::string model, input, camera, output, csv, format = "auto";
+  std::string model, input, camera, output, csv, format = "auto", select;
+  double consensus = 0.25;
   int threads = 1;
   std::uint64_t seed = 1;
   bool quiet = false;
@@ -99,6 +100,12 @@ int estimate_all(const Args& a, const M& model, const Camera& camera, const std:
   auto estimator = liex::load_estimator<M, L1, L2>(a.model, model);
   auto options = estimator.options();
   options.threads = a.threads;
+  if (a.select == "metric") options.selection = liex::CandidateSelection::learned_metric;
+  if (a.select == "average") options.selection = liex::CandidateSelection::average;
+  if (a.select == "consensus") {
+    options.selection = liex::CandidateSelection::metric_consensus;
+    options.consensus_fraction = a.consensus;
+  }
   estimator.set_options(options);
   const int joints = model.num_joints();
   const int frames = static_cast<int>(files.size());
@@ -204,6 +211,17 @@ int main(int argc, char** argv) {
   app.add_option("--format", a.format, "depth PNG layout: auto (from the header), depth16 or nyu");
   app.add_option("--threads", a.threads, "threads for the candidates of a frame (results do not depend on it)");
   app.add_option("--seed", a.seed, "seed of the initial poses");
+  app.add_option("--select", a.select,
+                 "candidate selection: metric (the paper's), average, or consensus (mean of the candidates "
+                 "the metric ranks best); default: the model's")
+      ->check(CLI::IsMember({"metric", "average", "consensus"}));
+  app.add_option("--consensus", a.consensus, "--select consensus: share of the K_t candidates averaged")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            double x = 0;
+            return CLI::detail::lexical_cast(v, x) && x > 0 && x <= 1 ? std::string() : "'" + v + "' is not in (0, 1]";
+          },
+          "in (0, 1]"));
   app.add_flag("--quiet", a.quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
   return liex_cli::guarded_main("liex-estimate", [&] { return run(a); });

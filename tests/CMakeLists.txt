@@ -183,7 +183,17 @@ if(LIEX_BUILD_EXAMPLES)
   add_test(NAME cli.estimate.mouse_intrinsics
     COMMAND liex-estimate --model ${estimate_dir}/model.liex --input ${estimate_dir}/input --format depth16
             --camera 570.3,570.3,319.5,239.5 --output ${estimate_dir}/poses_intrinsics.txt --quiet)
-  set_tests_properties(cli.estimate.mouse cli.estimate.mouse_one_thread cli.estimate.mouse_intrinsics PROPERTIES
+  add_test(NAME cli.estimate.mouse_consensus
+    COMMAND liex-estimate --model ${estimate_dir}/model.liex --input ${estimate_dir}/input
+            --camera lie-x-mouse-primesense --output ${estimate_dir}/poses_consensus.txt --select consensus
+            --consensus 0.5 --quiet)
+  add_test(NAME cli.estimate.rejects_bad_consensus
+    COMMAND liex-estimate --model ${estimate_dir}/model.liex --input ${estimate_dir}/input
+            --camera lie-x-mouse-primesense --output ${estimate_dir}/bad.txt --select consensus --consensus 0)
+  set_tests_properties(cli.estimate.rejects_bad_consensus PROPERTIES FIXTURES_REQUIRED estimate_fixture
+    PASS_REGULAR_EXPRESSION "--consensus: '0' is not in \\(0, 1\\]")
+  set_tests_properties(cli.estimate.mouse cli.estimate.mouse_one_thread cli.estimate.mouse_intrinsics
+    cli.estimate.mouse_consensus PROPERTIES
     FIXTURES_REQUIRED estimate_fixture FIXTURES_SETUP estimate_run
     PASS_REGULAR_EXPRESSION "frames 4: 3 estimated, 1 no_object")
   add_test(NAME cli.estimate.csv COMMAND ${CMAKE_COMMAND} -E cat ${estimate_dir}/frames.csv)
