@@ -7,6 +7,7 @@
 #pragma once
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -89,11 +90,12 @@ void plan_poses(const M& model, const liex::pipeline::PipelineConfig& c, const S
   if (!train_files.empty()) {
     train = lp::poses_from_files(c.species, model, train_files, so, c.data.train_stride, c.data.train_frames);
     source = "train: files";
-    if (c.data.train_sampled > 0) {
-      const auto extra = lp::poses_from_sampler(setup, c.data.train_sampled, liex::mix_seed(s.seed ^ 0xA06Dull));
+    const auto sampled = static_cast<int>(std::lround(c.data.train_augment * static_cast<double>(train.samples.size())));
+    if (sampled > 0) {
+      const auto extra = lp::poses_from_sampler(setup, sampled, liex::mix_seed(s.seed ^ 0xA06Dull));
       train.samples.insert(train.samples.end(), extra.samples.begin(), extra.samples.end());
       train.origin.insert(train.origin.end(), extra.origin.begin(), extra.origin.end());
-      source += " + " + std::to_string(c.data.train_sampled) + " sampled";
+      source += " + " + std::to_string(sampled) + " sampled";
     }
   } else {
     train = lp::poses_from_sampler(setup, sampled_train, liex::mix_seed(s.seed ^ 0x7A11ull));
@@ -300,7 +302,7 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     doc["parameters"] = {{"K", c.training.initial_poses},
                          {"K_t", c.estimator.candidates},
                          {"consensus_fraction", c.consensus_fraction},
-                         {"train_sampled", c.data.train_sampled},
+                         {"train_augment", c.data.train_augment},
                          {"C", c.training.cascade.rounds},
                          {"cascade_trees", c.training.cascade_forest.trees},
                          {"cascade_depth", c.training.cascade_forest.tree.max_depth},

@@ -122,6 +122,9 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   EXPECT_EQ(mouse.training.cascade_forest.trees, 10);
   EXPECT_EQ(mouse.training.metric_forest.tree.max_depth, 15);
   EXPECT_FLOAT_EQ(2 * mouse.training.cascade.sampling.half_x, 100.0f);
+  EXPECT_DOUBLE_EQ(mouse.data.train_augment, 1.0);
+  EXPECT_DOUBLE_EQ(fish.data.train_augment, 0.0);
+  EXPECT_DOUBLE_EQ(lp::make_config(liex::render::Species::mouse, lp::Preset::quick).data.train_augment, 0.0);
 
   auto c = lp::make_config(liex::render::Species::mouse, lp::Preset::quick);
   lp::apply_override(c, "metric.trees=17");
@@ -140,9 +143,9 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   lp::apply_override(c, "consensus=0.5");
   EXPECT_DOUBLE_EQ(c.consensus_fraction, 0.5);
   EXPECT_THROW(lp::apply_override(c, "consensus=1.5"), std::invalid_argument);
-  lp::apply_override(c, "train.sampled=300");
-  EXPECT_EQ(c.data.train_sampled, 300);
-  EXPECT_THROW(lp::apply_override(c, "train.sampled=-1"), std::invalid_argument);
+  lp::apply_override(c, "train.augment=0.5");
+  EXPECT_DOUBLE_EQ(c.data.train_augment, 0.5);
+  EXPECT_THROW(lp::apply_override(c, "train.augment=-1"), std::invalid_argument);
   EXPECT_EQ(c.training.metric_forest.trees, 17);
   EXPECT_EQ(c.estimator.candidates, 7);
   EXPECT_EQ(c.training.cascade_forest.tree.leaf_mode, liex::learn::LeafMode::mean);

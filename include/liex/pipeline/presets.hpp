@@ -41,9 +41,9 @@ struct DataPlan {
   int train_stride = 1, test_stride = 1;             ///< keep every n-th frame of the files
   int train_frames = 0, test_frames = 0;             ///< cap (files) or count (sampler); 0 = no cap
   double to_mm = 1.0;                                ///< file units → mm
-  /// Beyond the paper: this many poses from the species' pose sampler are added to training poses
-  /// read from files (augmentation: the sampler covers postures a few real tracks may rarely show).
-  int train_sampled = 0;
+  /// Beyond the paper: poses from the species' pose sampler added to training poses read from
+  /// files, per file pose (augmentation: the sampler covers postures a few real tracks may rarely show).
+  double train_augment = 0;
 };
 
 /// The CNN baseline's size and schedule (examples/baselines, docs/cnn-baseline.md). Plain numbers:
@@ -134,6 +134,9 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
       c.data.test_files = {"bii/mouse/S3.txt"};
       c.data.train_stride = quick ? 10 : paper ? 1 : 2;
       c.data.test_stride = quick ? 20 : paper ? 1 : 4;
+      // Beyond the paper: as many sampler poses as real ones (standard, paper). Chosen on a
+      // validation split (train S1 → test S2, session 9: Lie-X 7.92 → 7.37 mm), before the S3 test.
+      c.data.train_augment = quick ? 0.0 : 1.0;
       c.view.foreground.far = static_cast<float>(render::setups::mouse_floor_mm - 4.0);
       patch(c, 100.0f);
       break;
@@ -180,7 +183,7 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
 /// Keys: K, K_t, consensus (share of K_t averaged by the consensus row, 0 = no row), C, both_faces (0/1), patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations,
 /// perturb.{shift,turn,joint,flip} (the metric's PerturbationOptions: translation_mm, rotation_rad,
 /// joint_rad, uniform_rotation), train.stride, test.stride,
-/// train.frames, test.frames, train.sampled (sampler poses added to file poses), and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
+/// train.frames, test.frames, train.augment (sampler poses added per file training pose), and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
 /// with leaf = mean | mode, {cascade,metric}.surface (share of surface-relative tests), rf (0/1:
 /// run the RF baseline), liex (0/1: 0 runs the baselines only), rf.{f1,f2}.{trees,depth,features}, cnn (0/1: run the CNN baseline where built)
 /// and cnn.{epochs,input,width,fc,batch,lr,wd,dropout,scale,threads} (scale: fixed target unit in mm, 0 = crop
@@ -230,9 +233,10 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   else if (key == "train.stride") c.data.train_stride = integer();
   else if (key == "test.stride") c.data.test_stride = integer();
   else if (key == "train.frames") c.data.train_frames = integer();
-  else if (key == "train.sampled") {
-    c.data.train_sampled = integer();
-    if (c.data.train_sampled < 0) throw std::invalid_argument("--set train.sampled: '" + value + "' is negative");
+  else if (key == "train.augment") {
+    c.data.train_augment = number();
+    if (!(c.data.train_augment >= 0 && c.data.train_augment <= 100))
+      throw std::invalid_argument("--set train.augment: '" + value + "' is not a ratio in [0, 100]");
   }
   else if (key == "test.frames") c.data.test_frames = integer();
   else if (key == "rf") c.run_rf = integer() != 0;
