@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <limits>
 
 #include <liex/estimation/estimator.hpp>
 #include <liex/learn/random_forest.hpp>
@@ -126,14 +127,29 @@ TEST(Estimation, MouseCascadeAndMetricBeatTheirAblations) {
   auto consensus = eo;
   consensus.selection = liex::CandidateSelection::metric_consensus;
   consensus.consensus_fraction = 1.0;
+  consensus.consensus_radius = std::numeric_limits<double>::infinity();  // no vote
   EXPECT_NEAR(evaluate(consensus), average_err, 1e-9);
   consensus.consensus_fraction = 0.1;  // 1 of K_t = 10
   EXPECT_NEAR(evaluate(consensus), liex_err, 1e-9);
+  // The vote's radius: one far beyond the skeleton's size keeps every member of the share (the
+  // same errors as no vote), one far below it leaves each candidate alone in its neighbourhood, so
+  // the heaviest is the pick's (the lowest predicted error).
+  consensus.consensus_fraction = 0.5;
+  const double half_err = evaluate(consensus);
+  consensus.consensus_radius = 1e6;
+  EXPECT_EQ(evaluate(consensus), half_err);
+  consensus.consensus_radius = 1e-9;
+  EXPECT_NEAR(evaluate(consensus), liex_err, 1e-9);
+  consensus.consensus_radius = 1.0;
+  const double radius_err = evaluate(consensus);
+  EXPECT_GT(estimator.size_mm(), 10.0);  // the mouse's home-pose joints spread ~19 mm around their centre
+  EXPECT_LT(estimator.size_mm(), 30.0);
+  consensus.consensus_radius = std::numeric_limits<double>::infinity();
   consensus.consensus_fraction = 0.3;
   const double consensus_err = evaluate(consensus);
   std::printf("mouse (300 train / 40 test): initial %.2f mm, K_t=1 %.2f mm, average %.2f mm, Lie-X %.2f mm, "
-              "consensus of 3 %.2f mm\n",
-              init_err, single_err, average_err, liex_err, consensus_err);
+              "consensus of 3 %.2f mm, of 5 %.2f mm, vote of 5 (radius 1) %.2f mm\n",
+              init_err, single_err, average_err, liex_err, consensus_err, half_err, radius_err);
   EXPECT_LT(consensus_err, single_err);
   // Measured with these small settings: initial 20.0, K_t=1 15.4, average 12.6, Lie-X 11.6 mm,
   // oracle 4.9 mm — the metric is what limits this configuration (it still confuses some

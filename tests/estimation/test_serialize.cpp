@@ -2,9 +2,11 @@
 // to identical bytes, and a specific error for every kind of bad file.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -329,6 +331,7 @@ TEST(ModelFileValidation, RejectsStagesAndOptionsOutOfRange) {
   // The consensus selection carries its share.
   o.selection = liex::CandidateSelection::metric_consensus;
   o.consensus_fraction = 0.375;
+  o.consensus_radius = std::numeric_limits<double>::infinity();  // no vote: selection byte 2
   {
     liex::ByteWriter wc;
     liex::write_estimator_options(wc, o);
@@ -338,8 +341,29 @@ TEST(ModelFileValidation, RejectsStagesAndOptionsOutOfRange) {
     rc.expect_end();
     EXPECT_EQ(c.selection, liex::CandidateSelection::metric_consensus);
     EXPECT_EQ(c.consensus_fraction, 0.375);
+    EXPECT_TRUE(std::isinf(c.consensus_radius));
     EXPECT_EQ(c.candidates, 17);
   }
+  // With a radius (the vote) it is selection byte 3, followed by the share and the radius.
+  o.consensus_radius = 0.75;
+  {
+    liex::ByteWriter wc;
+    liex::write_estimator_options(wc, o);
+    EXPECT_EQ(wc.bytes().size(), w.bytes().size() + 2 * sizeof(double));
+    EXPECT_EQ(wc.bytes()[sizeof(std::int32_t)], 3);
+    liex::ByteReader rc(wc.bytes(), "opts");
+    const auto c = liex::read_estimator_options(rc);
+    rc.expect_end();
+    EXPECT_EQ(c.selection, liex::CandidateSelection::metric_consensus);
+    EXPECT_EQ(c.consensus_fraction, 0.375);
+    EXPECT_EQ(c.consensus_radius, 0.75);
+  }
+  for (double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    o.consensus_radius = bad;
+    EXPECT_NE(liex::validate_estimator_options(o).find("consensus radius"), std::string::npos) << bad;
+  }
+  o.consensus_radius = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(liex::validate_estimator_options(o), "");
   o.consensus_fraction = 0;
   EXPECT_NE(liex::validate_estimator_options(o).find("consensus fraction"), std::string::npos);
   o.consensus_fraction = 1.5;

@@ -30,6 +30,14 @@ struct EstimatorOptions {
   /// candidates; the mean of the survivors cancels their independent per-candidate noise, which a
   /// single pick keeps.
   double consensus_fraction = 0.25;
+  /// metric_consensus: the share votes for the neighbourhood to average. Two candidates are
+  /// neighbours when their mean joint distance is at most this many times the skeleton's size
+  /// (PoseEstimator::size_mm: the radius of gyration of its home-pose joints, times the candidate's
+  /// scale); each votes with 1 / its predicted error, and the heaviest neighbourhood is averaged
+  /// (PoseEstimator::consensus_members). This keeps the wrong-way-round candidates the metric ranks
+  /// high out of the mean. +∞: no vote (the whole share). 1 was chosen on validation splits that do
+  /// not touch the test sets (docs/pipelines.md, session 10).
+  double consensus_radius = 1.0;
   InitialPoseOptions initial;
   ObjectViewOptions view;
   int threads = 1;  ///< > 1: candidates in parallel
@@ -52,7 +60,8 @@ struct EstimatorWorkspace {
   ObjectViewWorkspace view;
   std::vector<PoseCandidate<M>> candidates;
   std::vector<float> scores;
-  std::vector<int> order;  ///< candidate indices (metric_consensus)
+  std::vector<int> order;  ///< indices of the averaged candidates
+  std::vector<double> distances;  ///< metric_consensus: the shortlist's pairwise distances
   std::vector<FeatureAnchor> anchors;  ///< candidates × joints
   std::vector<PoseCandidate<M>*> pointers;  ///< into candidates (the batched cascade's input)
   std::vector<std::size_t> visited;         ///< per chunk of candidates
@@ -66,7 +75,7 @@ class PoseEstimator {
 
   PoseEstimator(M model, CascadeT cascade, MetricT metric, EstimatorOptions options)
       : model_(std::move(model)), cascade_(std::move(cascade)), metric_(std::move(metric)), options_(options),
-        pool_(std::make_shared<ThreadPool>(options.threads)) {}
+        pool_(std::make_shared<ThreadPool>(options.threads)), size_mm_(radius_of_gyration(model_)) {}
 
   const M& model() const { return model_; }
   const CascadeT& cascade() const { return cascade_; }
@@ -76,6 +85,10 @@ class PoseEstimator {
     if (o.threads != options_.threads) pool_ = std::make_shared<ThreadPool>(o.threads);
     options_ = o;
   }
+
+  /// The skeleton's size: the root-mean-square distance of its home-pose joints (scale 1) from
+  /// their centroid, in mm (the unit of metric_consensus's radius).
+  double size_mm() const { return size_mm_; }
 
   /// Estimates the pose in `depth`. The initial poses are drawn from `rng`. Throws NoForegroundError
   /// for frames without an object.
@@ -136,36 +149,26 @@ class PoseEstimator {
     r.params = chosen.params;
     r.scale = chosen.scale;
     r.predicted_error_mm = ws.scores[static_cast<std::size_t>(best)];
+    // The candidates whose joint positions are averaged: all (in index order), the consensus set,
+    // or the pick alone.
+    ws.order.resize(static_cast<std::size_t>(k));
+    int n = 1;
+    ws.order[0] = best;
     if (options_.selection == CandidateSelection::average && k > 1) {
-      for (const auto& c : ws.candidates)
-        for (int j = 0; j < joints; ++j) r.positions[static_cast<std::size_t>(j)] += c.position(j);
-      for (auto& p : r.positions) p /= static_cast<typename M::Scalar>(k);
-    } else if (options_.selection == CandidateSelection::metric_consensus && k > 1) {
-      const int n = std::clamp(static_cast<int>(std::lround(options_.consensus_fraction * k)), 1, k);
-      // The n lowest predicted errors; ties (and NaN scores, ranked last) are broken by index, so
-      // the chosen set does not depend on the partition's internal order.
-      ws.order.resize(static_cast<std::size_t>(k));
       std::iota(ws.order.begin(), ws.order.end(), 0);
-      const auto& sc = ws.scores;
-      std::nth_element(ws.order.begin(), ws.order.begin() + (n - 1), ws.order.end(), [&sc](int a, int b) {
-        const float x = sc[static_cast<std::size_t>(a)], y = sc[static_cast<std::size_t>(b)];
-        const bool xn = std::isnan(x), yn = std::isnan(y);
-        if (xn != yn) return yn;
-        if (!xn && x != y) return x < y;
-        return a < b;
-      });
+      n = k;
+    } else if (options_.selection == CandidateSelection::metric_consensus && k > 1) {
+      n = consensus_members(ws, k);
       double predicted = 0;
-      for (int i = 0; i < n; ++i) {
-        const int c = ws.order[static_cast<std::size_t>(i)];
-        for (int j = 0; j < joints; ++j)
-          r.positions[static_cast<std::size_t>(j)] += ws.candidates[static_cast<std::size_t>(c)].position(j);
-        predicted += ws.scores[static_cast<std::size_t>(c)];
-      }
-      for (auto& p : r.positions) p /= static_cast<typename M::Scalar>(n);
+      for (int i = 0; i < n; ++i) predicted += ws.scores[static_cast<std::size_t>(ws.order[static_cast<std::size_t>(i)])];
       r.predicted_error_mm = static_cast<float>(predicted / n);
-    } else {
-      for (int j = 0; j < joints; ++j) r.positions[static_cast<std::size_t>(j)] = chosen.position(j);
     }
+    for (int i = 0; i < n; ++i) {
+      const auto& c = ws.candidates[static_cast<std::size_t>(ws.order[static_cast<std::size_t>(i)])];
+      for (int j = 0; j < joints; ++j) r.positions[static_cast<std::size_t>(j)] += c.position(j);
+    }
+    if (n > 1)
+      for (auto& p : r.positions) p /= static_cast<typename M::Scalar>(n);
     return r;
   }
 
@@ -173,11 +176,92 @@ class PoseEstimator {
   static const std::vector<PoseCandidate<M>>& candidates(const EstimatorWorkspace<M>& ws) { return ws.candidates; }
 
  private:
+  /// metric_consensus: writes the members to ws.order[0..m) and returns m.
+  ///  1. The shortlist: the round(fraction·k) candidates of lowest predicted error (at least one;
+  ///     ties and NaN scores, ranked last, broken by index, so it does not depend on the partition's
+  ///     internal order). With an infinite radius the members are the shortlist.
+  ///  2. Otherwise the shortlist votes: candidate a's neighbourhood is the shortlisted candidates
+  ///     within radius·size·scale_a of it (mean joint distance); its weight is the sum of 1 / predicted
+  ///     error over the neighbourhood. The members are the heaviest neighbourhood (ties: the anchor
+  ///     of lower predicted error, then lower index). A few confident candidates that agree outvote a
+  ///     wrong-way-round one the metric happens to rank first, and far-off ones drop out of the mean.
+  int consensus_members(EstimatorWorkspace<M>& ws, int k) const {
+    const int n = std::clamp(static_cast<int>(std::lround(options_.consensus_fraction * k)), 1, k);
+    std::iota(ws.order.begin(), ws.order.end(), 0);
+    const auto& sc = ws.scores;
+    const auto ranks_before = [&sc](int a, int b) {
+      const float x = sc[static_cast<std::size_t>(a)], y = sc[static_cast<std::size_t>(b)];
+      const bool xn = std::isnan(x), yn = std::isnan(y);
+      if (xn != yn) return yn;
+      if (!xn && x != y) return x < y;
+      return a < b;
+    };
+    std::nth_element(ws.order.begin(), ws.order.begin() + (n - 1), ws.order.end(), ranks_before);
+    if (!(options_.consensus_radius < std::numeric_limits<double>::infinity()) || n == 1) return n;
+    // Pairwise mean joint distances within the shortlist (n × n, symmetric).
+    const int joints = model_.num_joints();
+    const auto un = static_cast<std::size_t>(n);
+    ws.distances.resize(un * un);
+    for (std::size_t a = 0; a < un; ++a) {
+      ws.distances[a * un + a] = 0;
+      const auto& ca = ws.candidates[static_cast<std::size_t>(ws.order[a])];
+      for (std::size_t b = a + 1; b < un; ++b) {
+        const auto& cb = ws.candidates[static_cast<std::size_t>(ws.order[b])];
+        double sum = 0;
+        for (int j = 0; j < joints; ++j) sum += static_cast<double>((ca.position(j) - cb.position(j)).norm());
+        ws.distances[a * un + b] = ws.distances[b * un + a] = sum / joints;
+      }
+    }
+    const auto limit = [&](std::size_t a) {
+      return options_.consensus_radius * size_mm_ *
+             static_cast<double>(ws.candidates[static_cast<std::size_t>(ws.order[a])].scale);
+    };
+    std::size_t anchor = 0;
+    double heaviest = -1;
+    for (std::size_t a = 0; a < un; ++a) {
+      double weight = 0;
+      const double la = limit(a);
+      for (std::size_t b = 0; b < un; ++b) {
+        const float s = sc[static_cast<std::size_t>(ws.order[b])];
+        if (ws.distances[a * un + b] <= la && !std::isnan(s)) weight += 1.0 / std::max(1e-3, static_cast<double>(s));
+      }
+      if (weight > heaviest || (weight == heaviest && ranks_before(ws.order[a], ws.order[anchor]))) {
+        heaviest = weight;
+        anchor = a;
+      }
+    }
+    // The members, compacted in shortlist order (kept ≤ b); the anchor always is one (even when
+    // its limit is NaN).
+    const double la = limit(anchor);
+    std::size_t kept = 0;
+    for (std::size_t b = 0; b < un; ++b)
+      if (b == anchor || ws.distances[anchor * un + b] <= la) ws.order[kept++] = ws.order[b];
+    return static_cast<int>(kept);
+  }
+
+  static double radius_of_gyration(const M& model) {
+    // Home joint positions at scale 1: the offsets summed along each chain (parents come first).
+    const int joints = model.num_joints();
+    std::vector<Eigen::Vector3d> home(static_cast<std::size_t>(joints));
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int j = 0; j < joints; ++j) {
+      const int p = model.parent(j);
+      const Eigen::Vector3d offset = model.offset(j).template cast<double>();
+      home[static_cast<std::size_t>(j)] = p < 0 ? offset : Eigen::Vector3d(home[static_cast<std::size_t>(p)] + offset);
+      centre += home[static_cast<std::size_t>(j)];
+    }
+    centre /= static_cast<double>(joints);
+    double sum = 0;
+    for (const auto& x : home) sum += (x - centre).squaredNorm();
+    return std::sqrt(sum / static_cast<double>(joints));
+  }
+
   M model_;
   CascadeT cascade_;
   MetricT metric_;
   EstimatorOptions options_;
   std::shared_ptr<ThreadPool> pool_;
+  double size_mm_ = 0;
 };
 
 }  // namespace liex

@@ -143,9 +143,14 @@ inline std::vector<std::uint8_t> read_bytes(const std::filesystem::path& path) {
 inline void write_estimator_options(ByteWriter& w, const EstimatorOptions& o) {
   using estimation_io_detail::put_bool;
   w.put<std::int32_t>(o.candidates);
-  w.put<std::uint8_t>(static_cast<std::uint8_t>(o.selection));
-  // Only the consensus selection carries its share, so files of the other selections are unchanged.
-  if (o.selection == CandidateSelection::metric_consensus) w.put<double>(o.consensus_fraction);
+  // Only the consensus selection carries its share (selection byte 2), and its radius when it has
+  // one (byte 3), so files of the other selections, and of the consensus without a radius, are as
+  // before the radius existed.
+  const bool consensus = o.selection == CandidateSelection::metric_consensus;
+  const bool radius = consensus && o.consensus_radius < std::numeric_limits<double>::infinity();
+  w.put<std::uint8_t>(radius ? std::uint8_t{3} : static_cast<std::uint8_t>(o.selection));
+  if (consensus) w.put<double>(o.consensus_fraction);
+  if (radius) w.put<double>(o.consensus_radius);
   w.put<std::int32_t>(o.threads);
   // InitialPoseOptions
   w.put<double>(o.initial.scale_min);
@@ -183,7 +188,7 @@ inline void write_estimator_options(ByteWriter& w, const EstimatorOptions& o) {
 }
 
 /// The first problem of `o`, or "" when its ranges are sane: K_t in 1..100000, a consensus fraction
-/// in (0, 1] (metric_consensus), threads in 0..256,
+/// in (0, 1] and a radius > 0 (metric_consensus), threads in 0..256,
 /// 0 < scale_min ≤ scale_max (finite), margin in 0..100000 px, near ≥ 0 and near ≤ far (far and the
 /// background cut may be +∞, not NaN), a finite non-zero plane normal and finite plane offset and
 /// margin, border width ≥ 1, RANSAC iterations ≥ 1, threshold > 0, inlier fraction in [0, 1],
@@ -194,6 +199,8 @@ inline std::string validate_estimator_options(const EstimatorOptions& o) {
   if (o.candidates < 1 || o.candidates > 100000) return "candidates K_t " + std::to_string(o.candidates) + " out of range 1..100000";
   if (o.selection == CandidateSelection::metric_consensus && !(o.consensus_fraction > 0 && o.consensus_fraction <= 1))
     return "consensus fraction " + std::to_string(o.consensus_fraction) + " is not in (0, 1]";
+  if (o.selection == CandidateSelection::metric_consensus && !(o.consensus_radius > 0))
+    return "consensus radius " + std::to_string(o.consensus_radius) + " is not > 0 (+inf: no radius)";
   if (o.threads < 0 || o.threads > 256) return "threads " + std::to_string(o.threads) + " out of range 0..256";
   if (!(fin(o.initial.scale_min) && fin(o.initial.scale_max) && o.initial.scale_min > 0 &&
         o.initial.scale_min <= o.initial.scale_max))
@@ -220,9 +227,11 @@ inline EstimatorOptions read_estimator_options(ByteReader& r) {
   EstimatorOptions o;
   o.candidates = r.get<std::int32_t>("candidates");
   const auto selection = r.get<std::uint8_t>("candidate selection");
-  if (selection > 2) r.fail("unknown candidate selection " + std::to_string(selection));
-  o.selection = static_cast<CandidateSelection>(selection);
+  if (selection > 3) r.fail("unknown candidate selection " + std::to_string(selection));
+  o.selection = selection == 3 ? CandidateSelection::metric_consensus : static_cast<CandidateSelection>(selection);
   if (o.selection == CandidateSelection::metric_consensus) o.consensus_fraction = r.get<double>("consensus fraction");
+  // Byte 2 is the consensus without a vote (files from before the radius existed).
+  o.consensus_radius = selection == 3 ? r.get<double>("consensus radius") : std::numeric_limits<double>::infinity();
   o.threads = r.get<std::int32_t>("threads");
   o.initial.scale_min = r.get<double>("initial scale min");
   o.initial.scale_max = r.get<double>("initial scale max");
