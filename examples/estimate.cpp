@@ -41,6 +41,7 @@ using Ferns = liex::learn::RandomFernRegressor<liex::PoseIndexedFeature>;
 struct Args {
   std::string model, input, camera, output, csv, format = "auto", select;
   double consensus = 0.25;
+  double consensus_radius = liex::EstimatorOptions{}.consensus_radius;
   int threads = 1;
   std::uint64_t seed = 1;
   bool quiet = false;
@@ -105,6 +106,7 @@ int estimate_all(const Args& a, const M& model, const Camera& camera, const std:
   if (a.select == "consensus") {
     options.selection = liex::CandidateSelection::metric_consensus;
     options.consensus_fraction = a.consensus;
+    options.consensus_radius = a.consensus_radius;
   }
   estimator.set_options(options);
   const int joints = model.num_joints();
@@ -222,6 +224,15 @@ int main(int argc, char** argv) {
             return CLI::detail::lexical_cast(v, x) && x > 0 && x <= 1 ? std::string() : "'" + v + "' is not in (0, 1]";
           },
           "in (0, 1]"));
+  app.add_option("--consensus-radius", a.consensus_radius,
+                 "--select consensus: two shortlisted candidates are neighbours within this many skeleton sizes "
+                 "(radius of gyration); the heaviest neighbourhood by 1 / predicted error is averaged (inf: no vote)")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            double x = 0;
+            return CLI::detail::lexical_cast(v, x) && x > 0 ? std::string() : "'" + v + "' is not > 0";
+          },
+          "> 0"));
   app.add_flag("--quiet", a.quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
   return liex_cli::guarded_main("liex-estimate", [&] { return run(a); });

@@ -143,6 +143,12 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   lp::apply_override(c, "consensus=0.5");
   EXPECT_DOUBLE_EQ(c.consensus_fraction, 0.5);
   EXPECT_THROW(lp::apply_override(c, "consensus=1.5"), std::invalid_argument);
+  lp::apply_override(c, "consensus.radius=0.5");
+  EXPECT_DOUBLE_EQ(c.consensus_radius, 0.5);
+  lp::apply_override(c, "consensus.radius=inf");
+  EXPECT_TRUE(std::isinf(c.consensus_radius));
+  EXPECT_THROW(lp::apply_override(c, "consensus.radius=0"), std::invalid_argument);
+  EXPECT_THROW(lp::apply_override(c, "consensus.radius=nan"), std::invalid_argument);
   lp::apply_override(c, "train.augment=0.5");
   EXPECT_DOUBLE_EQ(c.data.train_augment, 0.5);
   EXPECT_THROW(lp::apply_override(c, "train.augment=-1"), std::invalid_argument);

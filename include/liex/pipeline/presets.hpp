@@ -73,6 +73,8 @@ struct PipelineConfig {
   /// consensus" (CandidateSelection::metric_consensus); 0 leaves the row out. Fixed a priori at a
   /// quarter, not chosen on test results.
   double consensus_fraction = 0.25;
+  /// The consensus row's radius (EstimatorOptions::consensus_radius, in skeleton sizes).
+  double consensus_radius = EstimatorOptions{}.consensus_radius;
   baseline::RFBaselineParams rf;  ///< the RF baseline (F1 7 trees, F2 12 trees, depth 20 except in quick)
   bool run_rf = true;
   bool run_liex = true;  ///< false: the baselines only (no Lie-X training, rows or model file)
@@ -180,7 +182,8 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
 
 
 /// Overrides one parameter of `c` from "key=value" (the --set option of the species programs).
-/// Keys: K, K_t, consensus (share of K_t averaged by the consensus row, 0 = no row), C, both_faces (0/1), patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations,
+/// Keys: K, K_t, consensus (share of K_t averaged by the consensus row, 0 = no row), consensus.radius
+/// (its radius in skeleton sizes, inf = none), C, both_faces (0/1), patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations,
 /// perturb.{shift,turn,joint,flip} (the metric's PerturbationOptions: translation_mm, rotation_rad,
 /// joint_rad, uniform_rotation), train.stride, test.stride,
 /// train.frames, test.frames, train.augment (sampler poses added per file training pose), and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
@@ -212,6 +215,11 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
     c.consensus_fraction = number();
     if (!(c.consensus_fraction >= 0 && c.consensus_fraction <= 1))
       throw std::invalid_argument("--set consensus: '" + value + "' is not a share in [0, 1] (0: no consensus row)");
+  }
+  else if (key == "consensus.radius") {
+    c.consensus_radius = number();
+    if (!(c.consensus_radius > 0))
+      throw std::invalid_argument("--set consensus.radius: '" + value + "' is not > 0 (inf: no radius)");
   }
   else if (key == "C") t.cascade.rounds = integer();
   else if (key == "patch") preset_detail::patch(c, static_cast<float>(number()));
