@@ -225,6 +225,15 @@ if(LIEX_BUILD_EXAMPLES)
   add_test(NAME cli.species.mouse_quick_json COMMAND ${CMAKE_COMMAND} -E cat ${species_dir}/mouse.json)
   set_tests_properties(cli.species.mouse_quick_json PROPERTIES FIXTURES_REQUIRED species_mouse
     PASS_REGULAR_EXPRESSION "\"species\": \"mouse\",\n  \"preset\": \"quick\",\n  \"n_train\": [0-9]+,\n  \"n_test\": [0-9]+,\n  \"methods\": {\n    \"rf\": {\n      \"mean_joint_error_mm\": [0-9.]+,\n      \"fps\": [0-9.]+")
+  # --model: the saved quick model evaluated again without training (no training frames rendered).
+  add_test(NAME cli.species.mouse_saved_model
+    COMMAND liex-mouse --preset quick --quiet --threads 2 --model ${species_dir}/mouse/model.liexmodel --set rf=0 --set cnn=0
+            --set consensus.radius=0.5 --json ${species_dir}/mouse_saved_model.json)
+  set_tests_properties(cli.species.mouse_saved_model PROPERTIES FIXTURES_REQUIRED species_mouse ENVIRONMENT LIEX_DATA_DIR=${LIEX_DATA_DIR}
+    PASS_REGULAR_EXPRESSION "model [^\n]*model.liexmodel, [0-9]+ test frames.*Lie-X +[0-9.]+.*metric consensus \\(beyond\\) +[0-9.]+"
+    FAIL_REGULAR_EXPRESSION "RF baseline|training:")
+  add_test(NAME cli.species.rejects_missing_model COMMAND liex-mouse --preset quick --quiet --model /nonexistent/model.liexmodel)
+  set_tests_properties(cli.species.rejects_missing_model PROPERTIES WILL_FAIL ON)
   add_test(NAME cli.species.rejects_unknown_preset COMMAND liex-mouse --preset fastest)
   set_tests_properties(cli.species.rejects_unknown_preset PROPERTIES WILL_FAIL ON)
   add_test(NAME cli.species.rejects_missing_test_file COMMAND liex-fish --preset quick --quiet --test /nonexistent/S9.txt)

@@ -34,6 +34,7 @@ namespace liex_cli {
 struct SpeciesSettings {
   std::string preset = "standard";
   std::string train, test, out, json, data;
+  std::string model;  ///< evaluate this saved estimator instead of training Lie-X
   std::uint64_t seed = 1;
   int threads = 0;
   int candidates = 0;  ///< override K_t (0 = the preset's)
@@ -52,6 +53,9 @@ inline void add_species_options(CLI::App& app, SpeciesSettings& s) {
   app.add_option("--seed", s.seed, "seed of every random stream (rendering noise, initial poses, training)");
   app.add_option("--threads", s.threads, "threads for rendering and training (0 = all cores); estimation is timed on one");
   app.add_option("--candidates", s.candidates, "K_t: initial poses per test frame (default: the preset's)");
+  app.add_option("--model", s.model,
+                 "evaluate this saved estimator (--out DIR writes DIR/model.liexmodel) instead of training Lie-X; "
+                 "K_t, the view and the selection come from the file unless --candidates / --set K_t override them");
   app.add_option("--set", s.overrides, "override a preset parameter, e.g. --set metric.trees=20 (docs/pipelines.md)");
   app.add_flag("--quiet", s.quiet, "no progress on stderr");
 }
@@ -155,6 +159,31 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     const std::string name(liex::render::species_name(species));
     const auto setup = liex::render::setups::for_species(species);
 
+    using Forest = liex::learn::RandomForestRegressor<liex::PoseIndexedFeature>;
+    using Estimator = liex::PoseEstimator<M, Forest, Forest>;
+    std::optional<Estimator> estimator;  // absent with --set liex=0 (the baselines only)
+    const bool loaded = !s.model.empty();
+    if (loaded) {
+      if (!c.run_liex) throw std::invalid_argument("--model " + s.model + " with --set liex=0: the model would not be used");
+      estimator.emplace(liex::load_estimator<M, Forest, Forest>(s.model, model));
+      // The file's inference options (K_t, selection, view), then the command line's K_t.
+      c.estimator = estimator->options();
+      c.view = c.estimator.view;
+      if (c.estimator.selection == liex::CandidateSelection::metric_consensus) {
+        c.consensus_fraction = c.estimator.consensus_fraction;
+        c.consensus_radius = c.estimator.consensus_radius;
+      }
+      c.estimator.selection = liex::CandidateSelection::learned_metric;  // the "Lie-X" row
+      for (const auto& o : s.overrides) lp::apply_override(c, o);
+      if (s.candidates > 0) c.estimator.candidates = s.candidates;
+    }
+    // Training frames: for Lie-X unless loaded, and for the baselines.
+    bool need_train = c.run_liex && !loaded;
+    need_train = need_train || c.run_rf;
+#if LIEX_WITH_CNN
+    need_train = need_train || c.cnn.run;
+#endif
+
     lp::PoseList train_poses, test_poses;
     std::string source;
     plan_poses(model, c, s, train_poses, test_poses, source);
@@ -163,17 +192,16 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     dopt.threads = s.threads;
     dopt.quiet = s.quiet;
     dopt.name = name + " train";
-    const auto train = lp::render_dataset(model, setup, train_poses, c.view, dopt);
+    const auto train = need_train ? lp::render_dataset(model, setup, train_poses, c.view, dopt) : lp::RenderedDataset<M>{};
     dopt.seed = liex::mix_seed(s.seed ^ 0x7E57D47Aull);
     dopt.name = name + " test";
     dopt.keep_full_frames = 3;
     const auto test = lp::render_dataset(model, setup, test_poses, c.view, dopt);
-    if (train.size() == 0 || test.size() == 0) throw std::runtime_error("no usable rendered frames (object never visible)");
+    if ((need_train && train.size() == 0) || test.size() == 0)
+      throw std::runtime_error("no usable rendered frames (object never visible)");
 
     lp::TrainingReport trep;
-    using Estimator = decltype(lp::train_lie_x(model, train, c.training, c.estimator, &trep));
-    std::optional<Estimator> estimator;  // absent with --set liex=0 (the baselines only)
-    if (c.run_liex) estimator.emplace(lp::train_lie_x(model, train, c.training, c.estimator, &trep));
+    if (c.run_liex && !loaded) estimator.emplace(lp::train_lie_x(model, train, c.training, c.estimator, &trep));
 
     // The RF baseline on the same frames.
     std::optional<liex::baseline::RFBaseline<M>> rf;
@@ -197,6 +225,7 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     auto consensus = c.estimator;
     consensus.selection = liex::CandidateSelection::metric_consensus;
     consensus.consensus_fraction = c.consensus_fraction;
+    consensus.consensus_radius = c.consensus_radius;
     const bool run_consensus = c.consensus_fraction > 0;
     lp::MethodResult r_single, r_average, r_liex, r_consensus, r_rf;
     lp::MetricAgreement agreement;
@@ -236,8 +265,12 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
       }
     }
 
-    std::printf("%s, preset %s: %d training frames, %d test frames (%s; %d + %d frames without an object skipped)\n",
-                name.c_str(), s.preset.c_str(), train.size(), test.size(), source.c_str(), train.skipped, test.skipped);
+    if (need_train)
+      std::printf("%s, preset %s: %d training frames, %d test frames (%s; %d + %d frames without an object skipped)\n",
+                  name.c_str(), s.preset.c_str(), train.size(), test.size(), source.c_str(), train.skipped, test.skipped);
+    else
+      std::printf("%s, preset %s: model %s, %d test frames (%s; %d frames without an object skipped)\n", name.c_str(),
+                  s.preset.c_str(), s.model.c_str(), test.size(), source.substr(source.find("test:")).c_str(), test.skipped);
     if (rf) std::printf("training: RF baseline %.1f s\n", rf_seconds);
 #if LIEX_WITH_CNN
     if (cnn)
@@ -245,7 +278,7 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
                   cnn->seconds, cnn->report.epochs, c.cnn.input, static_cast<long long>(cnn->report.parameters),
                   cnn->report.train_loss.back(), cnn->report.validation_loss.empty() ? 0.0 : cnn->report.validation_loss.back());
 #endif
-    if (estimator)
+    if (estimator && !loaded)
       std::printf("training: cascade %.1f s (%d images × K = %d, C = %d), metric %.1f s (%d samples)\n", trep.cascade_seconds,
                   trep.cascade_images, c.training.initial_poses, c.training.cascade.rounds, trep.metric_seconds,
                   trep.metric_samples);
@@ -262,7 +295,9 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     nlohmann::ordered_json doc;
     doc["species"] = name;
     doc["preset"] = s.preset;
-    doc["n_train"] = train.size();
+    if (need_train) doc["n_train"] = train.size();
+    else doc["n_train"] = nullptr;
+    if (loaded) doc["model"] = s.model;
     doc["n_test"] = test.size();
     nlohmann::ordered_json jm;
     for (const auto* m : methods) {
@@ -302,6 +337,7 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     doc["parameters"] = {{"K", c.training.initial_poses},
                          {"K_t", c.estimator.candidates},
                          {"consensus_fraction", c.consensus_fraction},
+                         {"consensus_radius", c.consensus_radius},
                          {"train_augment", c.data.train_augment},
                          {"C", c.training.cascade.rounds},
                          {"cascade_trees", c.training.cascade_forest.trees},
@@ -311,7 +347,7 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
                          {"metric_depth", c.training.metric_forest.tree.max_depth},
                          {"patch_mm", 2 * c.training.cascade.sampling.half_x},
                          {"seed", s.seed}};
-    if (estimator)
+    if (estimator && !loaded)
       doc["training_seconds"] = {{"cascade", trep.cascade_seconds}, {"metric", trep.metric_seconds}, {"rf", rf_seconds}};
     else
       doc["training_seconds"] = {{"rf", rf_seconds}};
@@ -349,8 +385,8 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
         estimator->estimate_view(test.examples[0].view, test.starts[0], rng, ws);
         lp::write_candidate_grid(out / "candidates_frame0", model, test.examples[0].view, test.examples[0].truth,
                                  ws.candidates, ws.scores);
-        liex::save_estimator(out / "model.liexmodel", *estimator);
-        doc["outputs"] = {{"model", (out / "model.liexmodel").string()},
+        if (!loaded) liex::save_estimator(out / "model.liexmodel", *estimator);
+        doc["outputs"] = {{"model", loaded ? s.model : (out / "model.liexmodel").string()},
                           {"cdf", (out / "cdf.svg").string()},
                           {"frame_errors", (out / "frame_errors.csv").string()},
                           {"candidates", (out / "candidates_frame0.svg").string()}};
@@ -362,7 +398,7 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
       if (cnn) doc["outputs"]["cnn_loss"] = (out / "cnn_loss.svg").string();
 #endif
       std::printf("wrote %s (%scdf.svg, frame_errors.csv%s%s)\n", out.string().c_str(),
-                  estimator ? "model.liexmodel, " : "",
+                  estimator && !loaded ? "model.liexmodel, " : "",
                   estimator ? ", overlay_*.png, candidates_frame0.{png,svg,csv}" : "",
                   doc["outputs"].contains("cnn_loss") ? ", cnn_loss.svg" : "");
     }
