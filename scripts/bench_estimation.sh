@@ -3,8 +3,9 @@
 # of depth 24, metric 20 trees of depth 15/15/20) and benchmarks per-frame estimation on them at K_t
 # 40/40/20, on one and two threads (bench/estimation.cpp). The metric draws 4000 candidate features per
 # node for the fish and the mouse (the preset: 800; the paper: 8000); the hand keeps 800, as its metric
-# would otherwise train for about half an hour. The mouse preset adds as many pose-sampler poses as
-# real ones (train.augment = 1, since session 9). Long: each species trains for 7–40 minutes on 2 cores.
+# would otherwise train for about half an hour. The mouse and fish presets add as many pose-sampler
+# poses as real ones (train.augment = 1, since sessions 9 and 11). Long: each species trains for
+# 7–40 minutes on 2 cores.
 #
 #   scripts/bench_estimation.sh [BUILD_DIR] [species ...]     (default: build, fish mouse hand)
 # Models, tables and JSON go to out/bench-<species>/; the benchmark's JSON to out/bench-estimation.json.

@@ -177,6 +177,8 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
       for (const auto& o : s.overrides) lp::apply_override(c, o);
       if (s.candidates > 0) c.estimator.candidates = s.candidates;
     }
+    if (const std::string problem = liex::validate_estimator_options(c.estimator); !problem.empty())
+      throw std::invalid_argument("estimator options after --set: " + problem);
     // Training frames: for Lie-X unless loaded, and for the baselines.
     bool need_train = c.run_liex && !loaded;
     need_train = need_train || c.run_rf;

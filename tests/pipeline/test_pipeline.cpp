@@ -123,7 +123,9 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   EXPECT_EQ(mouse.training.metric_forest.tree.max_depth, 15);
   EXPECT_FLOAT_EQ(2 * mouse.training.cascade.sampling.half_x, 100.0f);
   EXPECT_DOUBLE_EQ(mouse.data.train_augment, 1.0);
-  EXPECT_DOUBLE_EQ(fish.data.train_augment, 0.0);
+  EXPECT_DOUBLE_EQ(fish.data.train_augment, 1.0);
+  EXPECT_DOUBLE_EQ(lp::make_config(liex::render::Species::fish, lp::Preset::quick).data.train_augment, 0.0);
+  EXPECT_DOUBLE_EQ(lp::make_config(liex::render::Species::hand, lp::Preset::standard).data.train_augment, 0.0);
   EXPECT_DOUBLE_EQ(lp::make_config(liex::render::Species::mouse, lp::Preset::quick).data.train_augment, 0.0);
 
   auto c = lp::make_config(liex::render::Species::mouse, lp::Preset::quick);
@@ -149,6 +151,14 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   EXPECT_TRUE(std::isinf(c.consensus_radius));
   EXPECT_THROW(lp::apply_override(c, "consensus.radius=0"), std::invalid_argument);
   EXPECT_THROW(lp::apply_override(c, "consensus.radius=nan"), std::invalid_argument);
+  lp::apply_override(c, "init.scale_min=0.8");
+  lp::apply_override(c, "init.scale_max=1.2");
+  for (const auto* init : {&c.training.initial, &c.estimator.initial}) {
+    EXPECT_DOUBLE_EQ(init->scale_min, 0.8);
+    EXPECT_DOUBLE_EQ(init->scale_max, 1.2);
+  }
+  EXPECT_THROW(lp::apply_override(c, "init.scale_min=0"), std::invalid_argument);
+  EXPECT_THROW(lp::apply_override(c, "init.scale_max=nan"), std::invalid_argument);
   lp::apply_override(c, "train.augment=0.5");
   EXPECT_DOUBLE_EQ(c.data.train_augment, 0.5);
   EXPECT_THROW(lp::apply_override(c, "train.augment=-1"), std::invalid_argument);

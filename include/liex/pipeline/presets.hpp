@@ -149,6 +149,10 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
       c.data.to_mm = fish_units_to_mm;
       c.data.train_stride = quick ? 3 : 1;
       c.data.test_stride = quick ? 3 : 1;
+      // Beyond the paper, as for the mouse: as many sampler poses as real ones (standard, paper).
+      // Chosen on a validation split (train S2 → test S3, paper structure, session 11: Lie-X 1.25 →
+      // 1.01 mm, consensus 0.96 → 0.59 mm), before the S4 test.
+      c.data.train_augment = quick ? 0.0 : 1.0;
       c.view.foreground.far = static_cast<float>(render::setups::fish_tank_bottom_mm - 0.3);
       patch(c, 25.0f);
       t.cascade.rounds = quick ? 3 : 7;
@@ -182,7 +186,7 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
 
 
 /// Overrides one parameter of `c` from "key=value" (the --set option of the species programs).
-/// Keys: K, K_t, consensus (share of K_t averaged by the consensus row, 0 = no row), consensus.radius
+/// Keys: K, K_t, init.scale_min, init.scale_max (the initial poses' scale range), consensus (share of K_t averaged by the consensus row, 0 = no row), consensus.radius
 /// (its radius in skeleton sizes, inf = none), C, both_faces (0/1), patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations,
 /// perturb.{shift,turn,joint,flip} (the metric's PerturbationOptions: translation_mm, rotation_rad,
 /// joint_rad, uniform_rotation), train.stride, test.stride,
@@ -230,6 +234,13 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   else if (key == "cascade.patch")
     t.cascade.sampling.half_x = t.cascade.sampling.half_y = static_cast<float>(number()) / 2;
   else if (key == "both_faces") t.initial.both_faces = integer() != 0;
+  else if (key == "init.scale_min" || key == "init.scale_max") {
+    // The initial poses' scale range, relative to the skeleton's (training and estimation alike:
+    // the cascade does not change a candidate's scale).
+    const double x = number();
+    if (!(x > 0 && x < 100)) throw std::invalid_argument("--set " + key + ": '" + value + "' is not a scale in (0, 100)");
+    for (auto* init : {&t.initial, &c.estimator.initial}) (key == "init.scale_min" ? init->scale_min : init->scale_max) = x;
+  }
   else if (key == "folds") t.metric_folds = integer();
   else if (key == "holdout") t.metric_holdout = number();
   else if (key == "outputs") t.metric_outputs_per_image = integer();
