@@ -197,6 +197,19 @@ int run(const Args& a) {
                            "' is none of liex-estimate's (fish, mouse, hand)");
 }
 
+/// A command-line check for a number in (0, most] (NaN fails; most = +∞: any positive number).
+CLI::Validator above_zero(double most) {
+  char upper[32];
+  std::snprintf(upper, sizeof upper, "%g", most);
+  const std::string range = std::isinf(most) ? "> 0" : "in (0, " + std::string(upper) + "]";
+  return CLI::Validator(
+      [most, range](std::string& v) {
+        double x = 0;
+        return CLI::detail::lexical_cast(v, x) && x > 0 && x <= most ? std::string() : "'" + v + "' is not " + range;
+      },
+      range);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -218,21 +231,11 @@ int main(int argc, char** argv) {
                  "the metric ranks best); default: the model's")
       ->check(CLI::IsMember({"metric", "average", "consensus"}));
   app.add_option("--consensus", a.consensus, "--select consensus: share of the K_t candidates averaged")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            double x = 0;
-            return CLI::detail::lexical_cast(v, x) && x > 0 && x <= 1 ? std::string() : "'" + v + "' is not in (0, 1]";
-          },
-          "in (0, 1]"));
+      ->check(above_zero(1.0));
   app.add_option("--consensus-radius", a.consensus_radius,
                  "--select consensus: two shortlisted candidates are neighbours within this many skeleton sizes "
                  "(radius of gyration); the heaviest neighbourhood by 1 / predicted error is averaged (inf: no vote)")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            double x = 0;
-            return CLI::detail::lexical_cast(v, x) && x > 0 ? std::string() : "'" + v + "' is not > 0";
-          },
-          "> 0"));
+      ->check(above_zero(std::numeric_limits<double>::infinity()));
   app.add_flag("--quiet", a.quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
   return liex_cli::guarded_main("liex-estimate", [&] { return run(a); });

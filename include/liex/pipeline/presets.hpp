@@ -130,15 +130,19 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
   c.rf.f1.trees = quick ? 3 : 7;
   c.rf.f2.trees = quick ? 4 : 12;
 
+  // Beyond the paper, for the species trained on real tracks (mouse, fish; the hand's training poses
+  // all come from the sampler): as many sampler poses as real ones in standard and paper. Chosen on
+  // validation splits before the test sets were run: mouse train S1 → test S2 (session 9: Lie-X
+  // 7.92 → 7.37 mm), fish train S2 → test S3 (session 11, paper structure: Lie-X 1.25 → 1.01 mm,
+  // consensus 0.96 → 0.59 mm).
+  if (species != render::Species::hand) c.data.train_augment = quick ? 0.0 : 1.0;
+
   switch (species) {
     case render::Species::mouse: {
       c.data.train_files = {"bii/mouse/S1.txt", "bii/mouse/S2.txt"};
       c.data.test_files = {"bii/mouse/S3.txt"};
       c.data.train_stride = quick ? 10 : paper ? 1 : 2;
       c.data.test_stride = quick ? 20 : paper ? 1 : 4;
-      // Beyond the paper: as many sampler poses as real ones (standard, paper). Chosen on a
-      // validation split (train S1 → test S2, session 9: Lie-X 7.92 → 7.37 mm), before the S3 test.
-      c.data.train_augment = quick ? 0.0 : 1.0;
       c.view.foreground.far = static_cast<float>(render::setups::mouse_floor_mm - 4.0);
       patch(c, 100.0f);
       break;
@@ -149,10 +153,6 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
       c.data.to_mm = fish_units_to_mm;
       c.data.train_stride = quick ? 3 : 1;
       c.data.test_stride = quick ? 3 : 1;
-      // Beyond the paper, as for the mouse: as many sampler poses as real ones (standard, paper).
-      // Chosen on a validation split (train S2 → test S3, paper structure, session 11: Lie-X 1.25 →
-      // 1.01 mm, consensus 0.96 → 0.59 mm), before the S4 test.
-      c.data.train_augment = quick ? 0.0 : 1.0;
       c.view.foreground.far = static_cast<float>(render::setups::fish_tank_bottom_mm - 0.3);
       patch(c, 25.0f);
       t.cascade.rounds = quick ? 3 : 7;
