@@ -59,11 +59,14 @@ inline FishPipelineRun make_fish_pipeline(const Settings& st, int sequences) {
     p.notes.push_back(line);
   }
   p.info["model_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // Scale check: candidates keep their initial scale (the cascade does not refine it).
+  // Scale check: candidates keep their initial scale (the cascade does not refine it). With the
+  // area scale the range moves with each frame's estimate, so no fish is outside it by its size.
   const auto& init = estimator->options().initial;
   const double lo = init.scale_min * model.scale(), hi = init.scale_max * model.scale();
+  const bool from_area = init.area_scale > 0;
+  p.info["initial_scale_from_area"] = from_area;
   std::vector<int> outside;
-  for (const auto& f : liex::fish_outside_scale_range(lo, hi)) {
+  for (const auto& f : from_area ? std::vector<liex::FishIndividual>{} : liex::fish_outside_scale_range(lo, hi)) {
     outside.push_back(f.id);
     warn("fish " + std::to_string(f.id) + " (scale " + std::to_string(f.scale) + ", " + (f.id <= 5 ? "train" : "test") +
          ") is outside the estimator's candidate scales [" + std::to_string(lo) + ", " + std::to_string(hi) +

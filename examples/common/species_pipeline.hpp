@@ -203,7 +203,10 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
       throw std::runtime_error("no usable rendered frames (object never visible)");
 
     lp::TrainingReport trep;
-    if (c.run_liex && !loaded) estimator.emplace(lp::train_lie_x(model, train, c.training, c.estimator, &trep));
+    if (c.run_liex && !loaded) {
+      estimator.emplace(lp::train_lie_x(model, train, c.training, c.estimator, &trep));
+      c.estimator.initial = estimator->options().initial;  // with the area calibration training measured
+    }
 
     // The RF baseline on the same frames.
     std::optional<liex::baseline::RFBaseline<M>> rf;

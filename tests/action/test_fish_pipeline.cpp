@@ -98,16 +98,25 @@ TEST(FishPipeline, EstimatedTracksHaveTheTruthsLengthFinitePosesAndLieNearIt) {
   ASSERT_EQ(set.tracks.size(), 5u);
   const FishSkeleton model;
   const auto& init = tiny_fish_estimator().options().initial;
-  int frames = 0;
+  int frames = 0, scale_frames = 0;
+  double scale_error = 0;
   FishTrackError total;
   for (std::size_t i = 0; i < set.tracks.size(); ++i) {
     const auto& t = set.tracks[i];
     ASSERT_EQ(t.size(), set.truth[i].size());
     EXPECT_NO_THROW(validate_track(model, t));
     EXPECT_EQ(t.times, set.truth[i].times);
-    for (double s : t.scales) {
-      EXPECT_GE(s, init.scale_min - 1e-9);  // the chosen candidate's scale: never refined
-      EXPECT_LE(s, init.scale_max + 1e-9);
+    // The chosen candidate's scale is never refined: the fish preset draws it from ŝ·U[0.95, 1.05]
+    // around each frame's area estimate ŝ (the seven fish differ by ±12 %, so a range around the
+    // model's scale would miss some). A fish pitched by θ (dive, surface) shows only cos θ of its
+    // area, so ŝ is then low by 1 − √cos θ (13 % at 41°); level fish are within a few per cent.
+    ASSERT_GT(init.area_scale, 0.0);
+    ASSERT_EQ(t.scales.size(), set.truth[i].scales.size());
+    for (std::size_t k = 0; k < t.scales.size(); ++k) {
+      const double ratio = t.scales[k] / set.truth[i].scales[k];
+      EXPECT_NEAR(ratio, 1.0, 0.2) << "sequence " << i << " frame " << k;
+      scale_error += std::abs(ratio - 1.0);
+      ++scale_frames;
     }
     frames += t.size();
     const FishTrackError e = fish_track_error(set.truth[i], t);
@@ -117,6 +126,7 @@ TEST(FishPipeline, EstimatedTracksHaveTheTruthsLengthFinitePosesAndLieNearIt) {
     ASSERT_TRUE(rec.has_value());
     EXPECT_EQ(rec->frames, t.size());
   }
+  EXPECT_LT(scale_error / scale_frames, 0.06);  // 0.033 when written
   const FishPipelineTotals totals = log->totals();
   EXPECT_EQ(totals.sequences, 5);
   EXPECT_EQ(totals.frames, frames);

@@ -358,6 +358,43 @@ TEST(ModelFileValidation, RejectsStagesAndOptionsOutOfRange) {
     EXPECT_EQ(c.consensus_fraction, 0.375);
     EXPECT_EQ(c.consensus_radius, 0.75);
   }
+  // The initial poses' flags byte: both faces and the area scale (its f64 after the centring byte).
+  {
+    liex::EstimatorOptions a;
+    a.initial.both_faces = true;
+    a.initial.area_scale = 8.25;
+    liex::ByteWriter wa;
+    liex::write_estimator_options(wa, a);
+    liex::ByteWriter wp;
+    liex::write_estimator_options(wp, liex::EstimatorOptions{});
+    EXPECT_EQ(wa.bytes().size(), wp.bytes().size() + sizeof(double));
+    liex::ByteReader ra(wa.bytes(), "opts");
+    const auto c = liex::read_estimator_options(ra);
+    ra.expect_end();
+    EXPECT_TRUE(c.initial.both_faces);
+    EXPECT_TRUE(c.initial.stratified_angles);
+    EXPECT_EQ(c.initial.area_scale, 8.25);
+    liex::ByteReader rp(wp.bytes(), "opts");
+    const auto plain = liex::read_estimator_options(rp);
+    EXPECT_FALSE(plain.initial.both_faces);
+    EXPECT_EQ(plain.initial.area_scale, 0.0);
+    // The flags byte follows K_t, the selection byte, the threads and the two scale bounds.
+    auto bytes = wp.bytes();
+    const std::size_t flags = sizeof(std::int32_t) + 1 + sizeof(std::int32_t) + 2 * sizeof(double);
+    ASSERT_EQ(bytes[flags], 1);  // stratified only: the byte of files from before the flags
+    bytes[flags] = 9;
+    liex::ByteReader rb(bytes, "opts");
+    try {
+      (void)liex::read_estimator_options(rb);
+      FAIL() << "flags byte 9 must be rejected";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find("initial pose flags: invalid byte 9"), std::string::npos) << e.what();
+    }
+    for (double bad : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+      a.initial.area_scale = bad;
+      EXPECT_NE(liex::validate_estimator_options(a).find("initial area scale"), std::string::npos) << bad;
+    }
+  }
   for (double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN()}) {
     o.consensus_radius = bad;
     EXPECT_NE(liex::validate_estimator_options(o).find("consensus radius"), std::string::npos) << bad;

@@ -127,6 +127,29 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   EXPECT_DOUBLE_EQ(lp::make_config(liex::render::Species::fish, lp::Preset::quick).data.train_augment, 0.0);
   EXPECT_DOUBLE_EQ(lp::make_config(liex::render::Species::hand, lp::Preset::standard).data.train_augment, 0.0);
   EXPECT_DOUBLE_EQ(lp::make_config(liex::render::Species::mouse, lp::Preset::quick).data.train_augment, 0.0);
+  // The fish (every preset) centres its initial scales on the area estimate, ŝ·U[0.95, 1.05]; the
+  // mouse and the hand keep the paper's U[0.9, 1.1] around the model's scale.
+  for (const auto preset : {lp::Preset::quick, lp::Preset::standard, lp::Preset::paper}) {
+    const auto f = lp::make_config(liex::render::Species::fish, preset);
+    EXPECT_TRUE(f.training.scale_from_area);
+    for (const auto* init : {&f.training.initial, &f.estimator.initial}) {
+      EXPECT_DOUBLE_EQ(init->scale_min, 0.95);
+      EXPECT_DOUBLE_EQ(init->scale_max, 1.05);
+    }
+    for (const auto species : {liex::render::Species::mouse, liex::render::Species::hand}) {
+      const auto o = lp::make_config(species, preset);
+      EXPECT_FALSE(o.training.scale_from_area);
+      EXPECT_DOUBLE_EQ(o.training.initial.scale_min, 0.9);
+    }
+  }
+  auto f = lp::make_config(liex::render::Species::fish, lp::Preset::quick);
+  f.training.initial.area_scale = f.estimator.initial.area_scale = 8.3;
+  lp::apply_override(f, "init.area=0");
+  EXPECT_FALSE(f.training.scale_from_area);
+  EXPECT_EQ(f.training.initial.area_scale, 0.0);
+  EXPECT_EQ(f.estimator.initial.area_scale, 0.0);
+  lp::apply_override(f, "init.area=1");
+  EXPECT_TRUE(f.training.scale_from_area);
 
   auto c = lp::make_config(liex::render::Species::mouse, lp::Preset::quick);
   lp::apply_override(c, "metric.trees=17");

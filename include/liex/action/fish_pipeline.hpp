@@ -26,8 +26,9 @@
 // non-finite estimate holds the previous frame's estimate (frames before the first estimate take
 // the first one); every sequence's counts go into a FishPipelineLog. A sequence with no estimate at
 // all throws ActionSequenceError. The estimated scale is the chosen candidate's: the cascade does not
-// refine it, so it stays within the initial poses' range (InitialPoseOptions, U[0.9, 1.1] × the
-// model's scale by default) — fish_outside_scale_range names the generated fish outside it.
+// refine it, so it stays within the initial poses' range (InitialPoseOptions: U[0.9, 1.1] × the
+// model's scale by default — fish_outside_scale_range names the generated fish outside it — or,
+// with an area calibration as in the fish presets, ŝ·U[0.95, 1.05] around each frame's estimate).
 #pragma once
 
 #include <algorithm>

@@ -111,7 +111,7 @@ class PoseEstimator {
                                   EstimatorWorkspace<M>& ws, int candidates) const {
     const int k = std::max(1, candidates);
     const int joints = model_.num_joints();
-    initial_poses(model_, start, k, rng, ws.candidates, options_.initial);
+    initial_poses(model_, view, start, k, rng, ws.candidates, options_.initial);
     ws.scores.resize(static_cast<std::size_t>(k));
     ws.anchors.resize(static_cast<std::size_t>(k) * static_cast<std::size_t>(joints));
     // Candidates are processed in chunks (at most the cascade's batch, and at least one chunk per

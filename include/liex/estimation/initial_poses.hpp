@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "liex/estimation/candidate.hpp"
+#include "liex/estimation/scale_from_area.hpp"
 #include "liex/util/random.hpp"
 
 namespace liex {
@@ -25,6 +26,10 @@ struct InitialPoseOptions {
   /// Odd-numbered candidates are turned over (rotated by π about the home pose's long axis y), so
   /// both faces of a flat object are tried — the hand shows the camera its palm or its back.
   bool both_faces = false;
+  /// Beyond the paper: > 0 centres the scales on the frame's estimate from the object's area,
+  /// ŝ = √A / area_scale (scale_from_area.hpp; the calibration k, mm per unit scale, is measured on
+  /// the training views). 0: on the model's scale, as the paper.
+  double area_scale = 0;
 };
 
 /// camera_R_object of the home pose seen from above: object z toward the camera (camera z away).
@@ -51,18 +56,28 @@ PoseCandidate<M> place_home_pose(const M& model, const typename M::Vector3& star
   return PoseCandidate<M>(model, p, static_cast<S>(scale));
 }
 
-/// K initial poses at `start` (camera frame, mm), written into `out` (resized to K).
+/// K initial poses at `start` (camera frame, mm), written into `out` (resized to K), with scales
+/// centre·U[scale_min, scale_max] (centre ≤ 0: the model's scale; o.area_scale is not used here).
 template <KinematicModel M>
 void initial_poses(const M& model, const typename M::Vector3& start, int k, Rng& rng, std::vector<PoseCandidate<M>>& out,
-                   const InitialPoseOptions& o = {}) {
+                   const InitialPoseOptions& o = {}, double centre = 0) {
+  if (!(centre > 0)) centre = static_cast<double>(model.scale());
   out.resize(static_cast<std::size_t>(k));
   const double two_pi = 2.0 * std::numbers::pi;
   for (int i = 0; i < k; ++i) {
     const double u = uniform01(rng);
     const double alpha = o.stratified_angles ? -std::numbers::pi + (i + u) * two_pi / k : -std::numbers::pi + u * two_pi;
-    const double s = static_cast<double>(model.scale()) * (o.scale_min + uniform01(rng) * (o.scale_max - o.scale_min));
+    const double s = centre * (o.scale_min + uniform01(rng) * (o.scale_max - o.scale_min));
     out[static_cast<std::size_t>(i)] = place_home_pose(model, start, alpha, s, o.centre_skeleton, o.both_faces && i % 2 == 1);
   }
+}
+
+/// The initial poses of an object view: as above, centred on the view's area scale when
+/// o.area_scale > 0 (the estimator and the training use this form).
+template <KinematicModel M>
+void initial_poses(const M& model, const DepthView& view, const typename M::Vector3& start, int k, Rng& rng,
+                   std::vector<PoseCandidate<M>>& out, const InitialPoseOptions& o) {
+  initial_poses(model, start, k, rng, out, o, area_scale_estimate(view, o.area_scale, static_cast<double>(model.scale())));
 }
 
 }  // namespace liex

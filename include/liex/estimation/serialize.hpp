@@ -155,8 +155,13 @@ inline void write_estimator_options(ByteWriter& w, const EstimatorOptions& o) {
   // InitialPoseOptions
   w.put<double>(o.initial.scale_min);
   w.put<double>(o.initial.scale_max);
-  put_bool(w, o.initial.stratified_angles);
+  // Flags: bit 0 stratified angles, bit 1 both faces, bit 2 area scale (its f64 follows the centring
+  // byte); files without the last two are as before they existed (0 or 1).
+  const bool area = o.initial.area_scale > 0;
+  w.put<std::uint8_t>(static_cast<std::uint8_t>((o.initial.stratified_angles ? 1 : 0) | (o.initial.both_faces ? 2 : 0) |
+                                                (area ? 4 : 0)));
   put_bool(w, o.initial.centre_skeleton);
+  if (area) w.put<double>(o.initial.area_scale);
   // ObjectViewOptions / ForegroundOptions
   const ForegroundOptions& f = o.view.foreground;
   w.put<std::int32_t>(o.view.margin_px);
@@ -189,7 +194,7 @@ inline void write_estimator_options(ByteWriter& w, const EstimatorOptions& o) {
 
 /// The first problem of `o`, or "" when its ranges are sane: K_t in 1..100000, a consensus fraction
 /// in (0, 1] and a radius > 0 (metric_consensus), threads in 0..256,
-/// 0 < scale_min ≤ scale_max (finite), margin in 0..100000 px, near ≥ 0 and near ≤ far (far and the
+/// 0 < scale_min ≤ scale_max (finite), an area scale ≥ 0 (finite), margin in 0..100000 px, near ≥ 0 and near ≤ far (far and the
 /// background cut may be +∞, not NaN), a finite non-zero plane normal and finite plane offset and
 /// margin, border width ≥ 1, RANSAC iterations ≥ 1, threshold > 0, inlier fraction in [0, 1],
 /// refinements ≥ 0, band ≥ 0 (finite), outliers ≥ 0, min_pixels ≥ 1, an ROI with u0 ≤ u1, v0 ≤ v1.
@@ -206,6 +211,8 @@ inline std::string validate_estimator_options(const EstimatorOptions& o) {
         o.initial.scale_min <= o.initial.scale_max))
     return "initial pose scale range [" + std::to_string(o.initial.scale_min) + ", " + std::to_string(o.initial.scale_max) +
            "] is not 0 < min <= max";
+  if (!(std::isfinite(o.initial.area_scale) && o.initial.area_scale >= 0))
+    return "initial area scale " + std::to_string(o.initial.area_scale) + " is not finite and >= 0 (0: none)";
   if (o.view.margin_px < 0 || o.view.margin_px > 100000) return "view margin " + std::to_string(o.view.margin_px) + " px out of range";
   if (!(fin(f.near) && f.near >= 0 && !std::isnan(f.far) && f.near <= f.far)) return "foreground depth range is not 0 <= near <= far";
   if (std::isnan(f.background_at_or_above)) return "foreground background cut is NaN";
@@ -235,8 +242,12 @@ inline EstimatorOptions read_estimator_options(ByteReader& r) {
   o.threads = r.get<std::int32_t>("threads");
   o.initial.scale_min = r.get<double>("initial scale min");
   o.initial.scale_max = r.get<double>("initial scale max");
-  o.initial.stratified_angles = get_bool(r, "stratified angles");
+  const auto flags = r.get<std::uint8_t>("initial pose flags");
+  if (flags > 7) r.fail("initial pose flags: invalid byte " + std::to_string(flags));
+  o.initial.stratified_angles = (flags & 1) != 0;
+  o.initial.both_faces = (flags & 2) != 0;
   o.initial.centre_skeleton = get_bool(r, "centre skeleton");
+  if (flags & 4) o.initial.area_scale = r.get<double>("initial area scale");
   ForegroundOptions& f = o.view.foreground;
   o.view.margin_px = r.get<std::int32_t>("view margin");
   f.near = r.get<float>("foreground near");

@@ -157,6 +157,14 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
       patch(c, 25.0f);
       t.cascade.rounds = quick ? 3 : 7;
       if (paper) cf.trees = 3;
+      // Beyond the paper: the initial scales are centred on each frame's area estimate
+      // (scale_from_area.hpp; about 1 % off on fish views) and drawn from ŝ·U[0.95, 1.05]. Chosen on
+      // validation splits before the test set was run (session 12, paper structure, train S2):
+      // consensus on S3 0.587 → 0.575 mm and on S3 with its fish shrunk to 0.85 1.550 → 0.562 mm
+      // (ŝ·U[0.9, 1.1]: 0.670 / 0.698; ŝ·U[0.98, 1.02]: 0.564 / 0.656). Real fish differ in size
+      // (S2 28.5 mm, S3 30.0, S4 24.3), and the cascade never changes a candidate's scale.
+      t.scale_from_area = true;
+      for (auto* init : {&t.initial, &c.estimator.initial}) init->scale_min = 0.95, init->scale_max = 1.05;
       break;
     }
     case render::Species::hand: {
@@ -186,7 +194,8 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
 
 
 /// Overrides one parameter of `c` from "key=value" (the --set option of the species programs).
-/// Keys: K, K_t, init.scale_min, init.scale_max (the initial poses' scale range), consensus (share of K_t averaged by the consensus row, 0 = no row), consensus.radius
+/// Keys: K, K_t, init.scale_min, init.scale_max (the initial poses' scale range), init.area (0/1: initial
+/// scales centred on the frame's area estimate), consensus (share of K_t averaged by the consensus row, 0 = no row), consensus.radius
 /// (its radius in skeleton sizes, inf = none), C, both_faces (0/1), patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations,
 /// perturb.{shift,turn,joint,flip} (the metric's PerturbationOptions: translation_mm, rotation_rad,
 /// joint_rad, uniform_rotation), train.stride, test.stride,
@@ -240,6 +249,12 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
     const double x = number();
     if (!(x > 0 && x < 100)) throw std::invalid_argument("--set " + key + ": '" + value + "' is not a scale in (0, 100)");
     for (auto* init : {&t.initial, &c.estimator.initial}) (key == "init.scale_min" ? init->scale_min : init->scale_max) = x;
+  }
+  else if (key == "init.area") {
+    // 1: calibrate the area scale when training and centre the initial scales on each frame's
+    // estimate; 0: the model's scale (also switches a loaded model's calibration off).
+    t.scale_from_area = integer() != 0;
+    if (!t.scale_from_area) t.initial.area_scale = c.estimator.initial.area_scale = 0;
   }
   else if (key == "folds") t.metric_folds = integer();
   else if (key == "holdout") t.metric_holdout = number();

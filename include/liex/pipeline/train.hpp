@@ -33,6 +33,10 @@ struct LieXTrainingOptions {
   int metric_folds = 0;               ///< ≥ 2: cross-fitted cascade outputs for the metric (see above)
   double metric_holdout = 0.2;        ///< fraction of training images held out of the cascade (metric_folds < 2)
   int metric_outputs_per_image = 8;   ///< cascade outputs per held-out image added to the metric's set
+  /// Beyond the paper: calibrate the area scale on the training views (calibrate_area_scale) and
+  /// centre every initial pose's scale — training and estimation — on the frame's estimate
+  /// (InitialPoseOptions::area_scale; a given initial.area_scale > 0 is kept as it is).
+  bool scale_from_area = false;
   int threads = 0;
   std::uint64_t seed = 1;
   bool quiet = true;
@@ -41,9 +45,22 @@ struct LieXTrainingOptions {
 struct TrainingReport {
   double cascade_seconds = 0, metric_seconds = 0, fold_seconds = 0;
   int cascade_images = 0, cascade_instances = 0, metric_samples = 0;
+  double area_scale = 0;  ///< the calibration used (InitialPoseOptions::area_scale; 0: none)
 };
 
 namespace train_detail {
+
+/// calibrate_area_scale over the training views and their true scales.
+template <KinematicModel M>
+double area_scale_calibration(const RenderedDataset<M>& train) {
+  std::vector<DepthView> views;
+  std::vector<double> scales;
+  for (const auto& ex : train.examples) {
+    views.push_back(ex.view);
+    scales.push_back(static_cast<double>(ex.truth_scale));
+  }
+  return calibrate_area_scale(views, scales, "train_lie_x: area scale calibration");
+}
 
 template <KinematicModel M>
 std::vector<TrainingInstance<M>> initial_instances(const M& model, const RenderedDataset<M>& train,
@@ -52,7 +69,8 @@ std::vector<TrainingInstance<M>> initial_instances(const M& model, const Rendere
   std::vector<PoseCandidate<M>> init;
   for (int e : images) {
     Rng rng = make_stream(o.seed, static_cast<std::uint64_t>(e));
-    initial_poses(model, train.starts[static_cast<std::size_t>(e)], o.initial_poses, rng, init, o.initial);
+    initial_poses(model, train.examples[static_cast<std::size_t>(e)].view, train.starts[static_cast<std::size_t>(e)], o.initial_poses, rng,
+                  init, o.initial);
     for (auto& c : init) instances.push_back({e, c});
   }
   return instances;
@@ -85,7 +103,8 @@ void cascade_outputs(const M& model, const Cascade<M, Learner>& cascade, const R
     const int e = images[static_cast<std::size_t>(i)];
     Rng rng = make_stream(mix_seed(o.seed ^ 0x4E7A1Cull), static_cast<std::uint64_t>(e));
     std::vector<PoseCandidate<M>> local;
-    initial_poses(model, train.starts[static_cast<std::size_t>(e)], per, rng, local, o.initial);
+    initial_poses(model, train.examples[static_cast<std::size_t>(e)].view, train.starts[static_cast<std::size_t>(e)], per, rng, local,
+                  o.initial);
     for (int k = 0; k < per; ++k) {
       cascade.apply(model, train.examples[static_cast<std::size_t>(e)].view, local[static_cast<std::size_t>(k)]);
       out[first + static_cast<std::size_t>(i * per + k)] = {e, std::move(local[static_cast<std::size_t>(k)])};
@@ -124,13 +143,18 @@ PoseEstimator<M, Learner, Learner> finish_training(const M& model, const Rendere
 
 template <KinematicModel M, class Learner = learn::RandomForestRegressor<PoseIndexedFeature>>
 PoseEstimator<M, Learner, Learner> train_lie_x(const M& model, const RenderedDataset<M>& train,
-                                               const LieXTrainingOptions& o, const EstimatorOptions& estimator_options,
+                                               const LieXTrainingOptions& options, const EstimatorOptions& estimator_options,
                                                TrainingReport* report = nullptr) {
   using namespace train_detail;
   if (train.size() == 0) throw std::invalid_argument("train_lie_x: empty training set");
   const int n = train.size();
+  LieXTrainingOptions o = options;
+  if (o.scale_from_area && !(o.initial.area_scale > 0)) o.initial.area_scale = area_scale_calibration(train);
   const std::string name = o.cascade.name;
   TrainingReport rep;
+  rep.area_scale = o.initial.area_scale;
+  if (!o.quiet && rep.area_scale > 0)
+    std::fprintf(stderr, "[train] initial scales centred on the area estimate (k = %.4f mm per unit scale)\n", rep.area_scale);
   std::vector<TrainingInstance<M>> outputs;
   std::vector<int> cascade_images;
   auto t0 = std::chrono::steady_clock::now();
