@@ -291,6 +291,9 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     for (std::size_t i = 0; i < methods.size(); ++i)
       std::printf("%-36s %14.3f %10.1f %14.0f\n", labels[i].c_str(), methods[i]->errors.mean_joint_error_mm, methods[i]->fps,
                   methods[i]->nodes_per_frame);
+    if (estimator && c.estimator.initial.area_scale > 0)
+      std::printf("initial scales: U[%.3g, %.3g] x the frame's area estimate (k = %.4f mm per unit scale)\n",
+                  c.estimator.initial.scale_min, c.estimator.initial.scale_max, c.estimator.initial.area_scale);
     if (estimator)
       std::printf("K_t = %d; learned metric vs true error of %d test candidates: Spearman %.3f (within frames %.3f); "
                   "best candidate in hindsight %.3f mm\n",
@@ -344,6 +347,8 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
                          {"consensus_fraction", c.consensus_fraction},
                          {"consensus_radius", c.consensus_radius},
                          {"train_augment", c.data.train_augment},
+                         {"initial_scale_range", {c.estimator.initial.scale_min, c.estimator.initial.scale_max}},
+                         {"initial_area_scale", c.estimator.initial.area_scale},
                          {"C", c.training.cascade.rounds},
                          {"cascade_trees", c.training.cascade_forest.trees},
                          {"cascade_depth", c.training.cascade_forest.tree.max_depth},
