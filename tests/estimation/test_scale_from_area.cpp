@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <liex/estimation/initial_poses.hpp>
@@ -79,6 +80,42 @@ TEST(ScaleFromArea, EstimateFallsBackToTheModelScale) {
   auto nan_camera = view;
   nan_camera.camera.fx = std::numeric_limits<float>::quiet_NaN();
   EXPECT_EQ(liex::area_scale_estimate(nan_camera, 4.0, 0.7), 0.7);
+}
+
+// An object cut off by the frame's border (or the region of interest) shows only part of its area:
+// make_object_view marks its view clipped, which keeps the model's scale and stays out of the
+// calibration.
+TEST(ScaleFromArea, ClippedViewsKeepTheModelScale) {
+  liex::PinholeCamera<double> camera;
+  camera.fx = camera.fy = 500;
+  camera.cx = 20, camera.cy = 15;
+  camera.width = 40, camera.height = 30;
+  const auto blob = [&](int u0, int v0) {
+    liex::DepthImage d(40, 30);
+    for (int v = v0; v < v0 + 6; ++v)
+      for (int u = u0; u < u0 + 8; ++u) d(u, v) = 600.0f;
+    return d;
+  };
+  liex::ObjectViewOptions o;
+  liex::ObjectViewWorkspace ws;
+  Eigen::Vector3d start;
+  EXPECT_FALSE(liex::make_object_view(blob(10, 10), camera, o, ws, start).clipped);
+  for (const auto& [u0, v0] : std::vector<std::pair<int, int>>{{0, 10}, {32, 10}, {10, 0}, {10, 24}})
+    EXPECT_TRUE(liex::make_object_view(blob(u0, v0), camera, o, ws, start).clipped) << u0 << ", " << v0;
+  o.foreground.roi = liex::PixelBox{10, 5, 30, 25};  // the blob at (10, 10) starts on the ROI's edge
+  EXPECT_TRUE(liex::make_object_view(blob(10, 10), camera, o, ws, start).clipped);
+  o.foreground.roi = liex::PixelBox{5, 5, 30, 25};
+  EXPECT_FALSE(liex::make_object_view(blob(10, 10), camera, o, ws, start).clipped);
+
+  liex::DepthImage image;
+  auto view = plane_view(image, 10, 10, 500.0f, 16);
+  view.clipped = true;
+  EXPECT_EQ(liex::area_scale_estimate(view, 4.0, 0.7), 0.7);
+  liex::DepthImage other;
+  const auto whole = plane_view(other, 10, 10, 500.0f, 64);
+  const std::vector<liex::DepthView> views{view, whole};
+  const std::vector<double> scales{1.0, 1.0};
+  EXPECT_NEAR(liex::calibrate_area_scale(views, scales), std::sqrt(liex::object_area_mm2(whole)), 1e-9);
 }
 
 TEST(ScaleFromArea, InitialPosesAreCentredOnTheEstimate) {

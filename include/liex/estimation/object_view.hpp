@@ -49,6 +49,9 @@ DepthView make_object_view(const DepthImage& depth, const PinholeCamera<S>& came
   view.camera.cy -= static_cast<float>(box.v0);
   view.camera.width = box.width();
   view.camera.height = box.height();
+  PixelBox frame{0, 0, depth.width(), depth.height()};
+  if (o.foreground.roi) frame = o.foreground.roi->clipped(depth.width(), depth.height());
+  view.clipped = fg.box.u0 <= frame.u0 || fg.box.v0 <= frame.v0 || fg.box.u1 >= frame.u1 || fg.box.v1 >= frame.v1;
   start = fg.base_start;
   return view;
 }

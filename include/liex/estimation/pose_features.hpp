@@ -96,6 +96,9 @@ struct OffsetSampling {
 struct DepthView {
   const DepthImage* depth = nullptr;
   PinholeCamera<float> camera;
+  /// The object touches the border of its frame (or of the foreground's region of interest), so
+  /// part of it may be cut off: its area is then no measure of its size (set by make_object_view).
+  bool clipped = false;
 };
 
 namespace pose_features_detail {

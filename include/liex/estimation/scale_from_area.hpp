@@ -9,6 +9,7 @@
 //   k = median over the training views of √A / truth scale     (calibrate_area_scale)
 // the frame's scale estimate is ŝ = √A / k, and the initial scales are drawn from
 // ŝ·U[scale_min, scale_max] instead of model scale·U[scale_min, scale_max] (InitialPoseOptions::area_scale).
+// An object cut off by the frame's border (DepthView::clipped) keeps the model's scale.
 // It holds for bodies whose silhouette seen from the camera changes little with their pose (the fish);
 // a rearing mouse or a flexing hand changes its area, so it is an option per species.
 #pragma once
@@ -41,8 +42,8 @@ inline double object_area_mm2(const DepthView& view) {
 }
 
 /// The calibration k of the area scale: the median over the views of √A / scale (mm per unit
-/// scale). Views whose ratio is not finite and positive are left out; throws std::invalid_argument
-/// when none is left (names `what`).
+/// scale). Clipped views (DepthView::clipped) and views whose ratio is not finite and positive are
+/// left out; throws std::invalid_argument when none is left (names `what`).
 inline double calibrate_area_scale(std::span<const DepthView> views, std::span<const double> scales,
                                    const std::string& what = "area scale calibration") {
   if (views.size() != scales.size()) throw std::invalid_argument(what + ": " + std::to_string(views.size()) +
@@ -50,6 +51,7 @@ inline double calibrate_area_scale(std::span<const DepthView> views, std::span<c
   std::vector<double> ratios;
   ratios.reserve(views.size());
   for (std::size_t i = 0; i < views.size(); ++i) {
+    if (views[i].clipped) continue;
     const double r = std::sqrt(object_area_mm2(views[i])) / scales[i];
     if (std::isfinite(r) && r > 0) ratios.push_back(r);
   }
@@ -62,10 +64,11 @@ inline double calibrate_area_scale(std::span<const DepthView> views, std::span<c
 }
 
 /// The scale the initial poses of `view` are drawn around: `model_scale`, or with k > 0 the area
-/// estimate √A / k — which falls back to `model_scale` when it is not finite and positive (a view
+/// estimate √A / k — which falls back to `model_scale` for a clipped view (an object cut off by the
+/// frame's border shows only part of its area) and when it is not finite and positive (a view
 /// without valid pixels cannot reach here: the foreground extraction rejects it).
 inline double area_scale_estimate(const DepthView& view, double k, double model_scale) {
-  if (!(k > 0)) return model_scale;
+  if (!(k > 0) || view.clipped) return model_scale;
   const double s = std::sqrt(object_area_mm2(view)) / k;
   return std::isfinite(s) && s > 0 ? s : model_scale;
 }
