@@ -45,7 +45,6 @@ struct LieXTrainingOptions {
 struct TrainingReport {
   double cascade_seconds = 0, metric_seconds = 0, fold_seconds = 0;
   int cascade_images = 0, cascade_instances = 0, metric_samples = 0;
-  double area_scale = 0;  ///< the calibration used (InitialPoseOptions::area_scale; 0: none)
 };
 
 namespace train_detail {
@@ -152,9 +151,8 @@ PoseEstimator<M, Learner, Learner> train_lie_x(const M& model, const RenderedDat
   if (o.scale_from_area && !(o.initial.area_scale > 0)) o.initial.area_scale = area_scale_calibration(train);
   const std::string name = o.cascade.name;
   TrainingReport rep;
-  rep.area_scale = o.initial.area_scale;
-  if (!o.quiet && rep.area_scale > 0)
-    std::fprintf(stderr, "[train] initial scales centred on the area estimate (k = %.4f mm per unit scale)\n", rep.area_scale);
+  if (!o.quiet && o.initial.area_scale > 0)
+    std::fprintf(stderr, "[train] initial scales centred on the area estimate (k = %.4f mm per unit scale)\n", o.initial.area_scale);
   std::vector<TrainingInstance<M>> outputs;
   std::vector<int> cascade_images;
   auto t0 = std::chrono::steady_clock::now();
