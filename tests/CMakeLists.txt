@@ -232,6 +232,14 @@ if(LIEX_BUILD_EXAMPLES)
   set_tests_properties(cli.species.mouse_saved_model PROPERTIES FIXTURES_REQUIRED species_mouse ENVIRONMENT LIEX_DATA_DIR=${LIEX_DATA_DIR}
     PASS_REGULAR_EXPRESSION "model [^\n]*model.liexmodel, [0-9]+ test frames.*Lie-X +[0-9.]+.*metric consensus \\(beyond\\) +[0-9.]+"
     FAIL_REGULAR_EXPRESSION "RF baseline|training:")
+  # --set retrain.metric=1: a new metric for the saved cascade, trained on the same training set.
+  add_test(NAME cli.species.mouse_retrained_metric
+    COMMAND liex-mouse --preset quick --quiet --threads 2 --model ${species_dir}/mouse/model.liexmodel --set rf=0 --set cnn=0
+            --set retrain.metric=1 --set perturb.shift=6 --out ${species_dir}/mouse_retrained)
+  set_tests_properties(cli.species.mouse_retrained_metric PROPERTIES FIXTURES_REQUIRED species_mouse ENVIRONMENT LIEX_DATA_DIR=${LIEX_DATA_DIR}
+    PASS_REGULAR_EXPRESSION "training: metric [0-9.]+ s \\([0-9]+ samples\\) for the cascade of [^\n]*model.liexmodel.*Lie-X +[0-9.]+.*wrote [^\n]*mouse_retrained \\(model.liexmodel")
+  add_test(NAME cli.species.rejects_retrain_without_model COMMAND liex-mouse --preset quick --quiet --set retrain.metric=1)
+  set_tests_properties(cli.species.rejects_retrain_without_model PROPERTIES WILL_FAIL ON)
   add_test(NAME cli.species.rejects_missing_model COMMAND liex-mouse --preset quick --quiet --model /nonexistent/model.liexmodel)
   set_tests_properties(cli.species.rejects_missing_model PROPERTIES WILL_FAIL ON)
   add_test(NAME cli.species.rejects_unknown_preset COMMAND liex-mouse --preset fastest)

@@ -179,8 +179,11 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     }
     if (const std::string problem = liex::validate_estimator_options(c.estimator); !problem.empty())
       throw std::invalid_argument("estimator options after --set: " + problem);
+    if (c.retrain_metric && !loaded) throw std::invalid_argument("--set retrain.metric=1 needs --model (the cascade to keep)");
+    // Lie-X is trained here (whole, or its metric for the loaded cascade).
+    const bool trained_here = c.run_liex && (!loaded || c.retrain_metric);
     // Training frames: for Lie-X unless loaded, and for the baselines.
-    bool need_train = c.run_liex && !loaded;
+    bool need_train = trained_here;
     need_train = need_train || c.run_rf;
 #if LIEX_WITH_CNN
     need_train = need_train || c.cnn.run;
@@ -206,6 +209,9 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     if (c.run_liex && !loaded) {
       estimator.emplace(lp::train_lie_x(model, train, c.training, c.estimator, &trep));
       c.estimator.initial = estimator->options().initial;  // with the area calibration training measured
+    } else if (c.run_liex && c.retrain_metric) {
+      auto retrained = lp::retrain_metric(model, train, *estimator, c.training, &trep);
+      estimator.emplace(std::move(retrained));
     }
 
     // The RF baseline on the same frames.
@@ -283,7 +289,10 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
                   cnn->seconds, cnn->report.epochs, c.cnn.input, static_cast<long long>(cnn->report.parameters),
                   cnn->report.train_loss.back(), cnn->report.validation_loss.empty() ? 0.0 : cnn->report.validation_loss.back());
 #endif
-    if (estimator && !loaded)
+    if (estimator && loaded && trained_here)
+      std::printf("training: metric %.1f s (%d samples) for the cascade of %s\n", trep.metric_seconds, trep.metric_samples,
+                  s.model.c_str());
+    else if (estimator && trained_here)
       std::printf("training: cascade %.1f s (%d images × K = %d, C = %d), metric %.1f s (%d samples)\n", trep.cascade_seconds,
                   trep.cascade_images, c.training.initial_poses, c.training.cascade.rounds, trep.metric_seconds,
                   trep.metric_samples);
@@ -357,7 +366,7 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
                          {"metric_depth", c.training.metric_forest.tree.max_depth},
                          {"patch_mm", 2 * c.training.cascade.sampling.half_x},
                          {"seed", s.seed}};
-    if (estimator && !loaded)
+    if (estimator && trained_here)
       doc["training_seconds"] = {{"cascade", trep.cascade_seconds}, {"metric", trep.metric_seconds}, {"rf", rf_seconds}};
     else
       doc["training_seconds"] = {{"rf", rf_seconds}};
@@ -395,8 +404,8 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
         estimator->estimate_view(test.examples[0].view, test.starts[0], rng, ws);
         lp::write_candidate_grid(out / "candidates_frame0", model, test.examples[0].view, test.examples[0].truth,
                                  ws.candidates, ws.scores);
-        if (!loaded) liex::save_estimator(out / "model.liexmodel", *estimator);
-        doc["outputs"] = {{"model", loaded ? s.model : (out / "model.liexmodel").string()},
+        if (trained_here) liex::save_estimator(out / "model.liexmodel", *estimator);
+        doc["outputs"] = {{"model", trained_here ? (out / "model.liexmodel").string() : s.model},
                           {"cdf", (out / "cdf.svg").string()},
                           {"frame_errors", (out / "frame_errors.csv").string()},
                           {"candidates", (out / "candidates_frame0.svg").string()}};
@@ -408,7 +417,7 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
       if (cnn) doc["outputs"]["cnn_loss"] = (out / "cnn_loss.svg").string();
 #endif
       std::printf("wrote %s (%scdf.svg, frame_errors.csv%s%s)\n", out.string().c_str(),
-                  estimator && !loaded ? "model.liexmodel, " : "",
+                  estimator && trained_here ? "model.liexmodel, " : "",
                   estimator ? ", overlay_*.png, candidates_frame0.{png,svg,csv}" : "",
                   doc["outputs"].contains("cnn_loss") ? ", cnn_loss.svg" : "");
     }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include <liex/estimation/serialize.hpp>
 #include <liex/pipeline/evaluation.hpp>
 #include <liex/pipeline/presets.hpp>
 #include <liex/skeletons/mouse.hpp>
@@ -106,6 +107,31 @@ TEST(PipelineTraining, LieXBeatsItsSingleInitialPoseAblationAndReportsAgreement)
   }
 }
 
+TEST(PipelineTraining, RetrainMetricReproducesTheTrainedEstimator) {
+  auto c = tiny_config();
+  c.training.scale_from_area = true;  // the retraining must start from the trained model's calibration
+  const Model model;
+  const auto train = sampled_set(c, 60, 21, 0);
+  const auto trained = lp::train_lie_x(model, train, c.training, c.estimator);
+  ASSERT_GT(trained.options().initial.area_scale, 0.0);
+  lp::TrainingReport rep;
+  const auto again = lp::retrain_metric(model, train, trained, c.training, &rep);
+  EXPECT_EQ(liex::encode_estimator(again), liex::encode_estimator(trained));
+  EXPECT_EQ(rep.cascade_images, 60 - static_cast<int>(c.training.metric_holdout * 60));
+  EXPECT_EQ(rep.metric_samples, 60 * c.training.metric.perturbations_per_image +
+                                    (60 - rep.cascade_images) * c.training.metric_outputs_per_image);
+  // Other metric options: a new metric, the same cascade.
+  auto other = c.training;
+  other.metric.perturbation.translation_mm = 3.0;
+  const auto changed = lp::retrain_metric(model, train, trained, other);
+  EXPECT_EQ(liex::encode_cascade(model, changed.cascade()), liex::encode_cascade(model, trained.cascade()));
+  EXPECT_NE(liex::encode_metric(model, changed.metric()), liex::encode_metric(model, trained.metric()));
+  auto folds = c.training;
+  folds.metric_folds = 2;
+  EXPECT_THROW(lp::retrain_metric(model, train, trained, folds), std::invalid_argument);
+  EXPECT_THROW(lp::retrain_metric(model, lp::RenderedDataset<Model>{}, trained, c.training), std::invalid_argument);
+}
+
 TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   const auto fish = lp::make_config(liex::render::Species::fish, lp::Preset::paper);
   EXPECT_EQ(fish.training.cascade.rounds, 7);
@@ -164,6 +190,13 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   EXPECT_DOUBLE_EQ(c.training.metric.perturbation.rotation_rad, 0.5);
   EXPECT_DOUBLE_EQ(c.training.metric.perturbation.joint_rad, 0.2);
   EXPECT_DOUBLE_EQ(c.training.metric.perturbation.uniform_rotation, 0.1);
+  lp::apply_override(c, "perturb.scale=0.03");
+  lp::apply_override(c, "perturb.power=2.5");
+  EXPECT_DOUBLE_EQ(c.training.metric.perturbation.scale_log, 0.03);
+  EXPECT_DOUBLE_EQ(c.training.metric.perturbation.power, 2.5);
+  EXPECT_FALSE(c.retrain_metric);
+  lp::apply_override(c, "retrain.metric=1");
+  EXPECT_TRUE(c.retrain_metric);
   EXPECT_DOUBLE_EQ(c.consensus_fraction, 0.25);
   lp::apply_override(c, "consensus=0.5");
   EXPECT_DOUBLE_EQ(c.consensus_fraction, 0.5);

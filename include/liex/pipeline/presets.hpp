@@ -78,6 +78,9 @@ struct PipelineConfig {
   baseline::RFBaselineParams rf;  ///< the RF baseline (F1 7 trees, F2 12 trees, depth 20 except in quick)
   bool run_rf = true;
   bool run_liex = true;  ///< false: the baselines only (no Lie-X training, rows or model file)
+  /// With a loaded model (--model): train a new learned metric for its cascade on this run's
+  /// training set (pipeline::retrain_metric; the data, seed and preset must be the model's own).
+  bool retrain_metric = false;
   CnnParams cnn;  ///< the CNN baseline (programs built with LIEX_WITH_CNN)
 };
 
@@ -197,11 +200,12 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
 /// Keys: K, K_t, init.scale_min, init.scale_max (the initial poses' scale range), init.area (0/1: initial
 /// scales centred on the frame's area estimate), consensus (share of K_t averaged by the consensus row, 0 = no row), consensus.radius
 /// (its radius in skeleton sizes, inf = none), C, both_faces (0/1), patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations,
-/// perturb.{shift,turn,joint,flip} (the metric's PerturbationOptions: translation_mm, rotation_rad,
-/// joint_rad, uniform_rotation), train.stride, test.stride,
+/// perturb.{shift,turn,joint,flip,scale,power} (the metric's PerturbationOptions: translation_mm, rotation_rad,
+/// joint_rad, uniform_rotation, scale_log, power), train.stride, test.stride,
 /// train.frames, test.frames, train.augment (sampler poses added per file training pose), and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
 /// with leaf = mean | mode, {cascade,metric}.surface (share of surface-relative tests), rf (0/1:
-/// run the RF baseline), liex (0/1: 0 runs the baselines only), rf.{f1,f2}.{trees,depth,features}, cnn (0/1: run the CNN baseline where built)
+/// run the RF baseline), liex (0/1: 0 runs the baselines only), retrain.metric (0/1: with --model, a new
+/// metric for the loaded cascade), rf.{f1,f2}.{trees,depth,features}, cnn (0/1: run the CNN baseline where built)
 /// and cnn.{epochs,input,width,fc,batch,lr,wd,dropout,scale,threads} (scale: fixed target unit in mm, 0 = crop
 /// width; threads: LibTorch's, 0 = all cores).
 inline void apply_override(PipelineConfig& c, const std::string& assignment) {
@@ -264,6 +268,8 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   else if (key == "perturb.turn") t.metric.perturbation.rotation_rad = number();
   else if (key == "perturb.joint") t.metric.perturbation.joint_rad = number();
   else if (key == "perturb.flip") t.metric.perturbation.uniform_rotation = number();
+  else if (key == "perturb.scale") t.metric.perturbation.scale_log = number();
+  else if (key == "perturb.power") t.metric.perturbation.power = number();
   else if (key == "train.stride") c.data.train_stride = integer();
   else if (key == "test.stride") c.data.test_stride = integer();
   else if (key == "train.frames") c.data.train_frames = integer();
@@ -275,6 +281,7 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   else if (key == "test.frames") c.data.test_frames = integer();
   else if (key == "rf") c.run_rf = integer() != 0;
   else if (key == "liex") c.run_liex = integer() != 0;
+  else if (key == "retrain.metric") c.retrain_metric = integer() != 0;
   else if (key == "cnn") c.cnn.run = integer() != 0;
   else if (key == "cnn.epochs") c.cnn.epochs = integer();
   else if (key == "cnn.input") c.cnn.input = integer();

@@ -11,10 +11,14 @@
 //     (costs about one more cascade training, keeps all images for the cascade);
 //   otherwise metric_holdout: a fraction of the images is kept out of the cascade's training.
 // `metric_folds = 0, metric_holdout = 0` gives the paper's recipe.
+// retrain_metric trains a new metric for a trained estimator's cascade (holdout mode).
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "liex/estimation/estimator.hpp"
@@ -112,6 +116,15 @@ void cascade_outputs(const M& model, const Cascade<M, Learner>& cascade, const R
 }
 
 
+/// The metric_holdout split of n training images: every (n / holdout)-th image is held out of the
+/// cascade, so the held-out images cover the whole pose range.
+inline void holdout_split(int n, double fraction, std::vector<int>& held_images, std::vector<int>& cascade_images) {
+  const int holdout = fraction > 0 ? std::clamp(static_cast<int>(fraction * n), 1, n - 1) : 0;
+  std::vector<char> held(static_cast<std::size_t>(n), 0);
+  for (int i = 0; i < holdout; ++i) held[static_cast<std::size_t>(static_cast<long>(i) * n / holdout)] = 1;
+  for (int e = 0; e < n; ++e) (held[static_cast<std::size_t>(e)] ? held_images : cascade_images).push_back(e);
+}
+
 /// Trains the metric on perturbed truths plus `outputs` and assembles the estimator.
 template <KinematicModel M, class Learner>
 PoseEstimator<M, Learner, Learner> finish_training(const M& model, const RenderedDataset<M>& train,
@@ -127,7 +140,9 @@ PoseEstimator<M, Learner, Learner> finish_training(const M& model, const Rendere
   auto metric = LearnedMetric<M, Learner>::train(model, train.examples, mo, mf, outputs);
   rep.metric_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rep.metric_samples = train.size() * std::max(1, mo.perturbations_per_image) + static_cast<int>(outputs.size());
-  if (!o.quiet)
+  if (!o.quiet && rep.cascade_instances == 0)  // retrain_metric: the cascade was trained before
+    std::fprintf(stderr, "[train] metric %.1f s (%d samples) for a trained cascade\n", rep.metric_seconds, rep.metric_samples);
+  else if (!o.quiet)
     std::fprintf(stderr, "[train] cascade %.1f s (%d images, %d instances)%s, metric %.1f s (%d samples)\n",
                  rep.cascade_seconds, rep.cascade_images, rep.cascade_instances,
                  rep.fold_seconds > 0 ? (", cross-fitting " + std::to_string(static_cast<int>(rep.fold_seconds)) + " s").c_str() : "",
@@ -172,12 +187,8 @@ PoseEstimator<M, Learner, Learner> train_lie_x(const M& model, const RenderedDat
     fold_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (int e = 0; e < n; ++e) cascade_images.push_back(e);
   } else {
-    const int holdout = o.metric_holdout > 0 ? std::clamp(static_cast<int>(o.metric_holdout * n), 1, n - 1) : 0;
-    // Held-out images: every (n / holdout)-th, so they cover the whole pose range.
-    std::vector<char> held(static_cast<std::size_t>(n), 0);
-    for (int i = 0; i < holdout; ++i) held[static_cast<std::size_t>(static_cast<long>(i) * n / holdout)] = 1;
     std::vector<int> held_images;
-    for (int e = 0; e < n; ++e) (held[static_cast<std::size_t>(e)] ? held_images : cascade_images).push_back(e);
+    holdout_split(n, o.metric_holdout, held_images, cascade_images);
     auto cascade = train_cascade<M, Learner>(model, train, cascade_images, o, name, &rep.cascade_instances);
     rep.cascade_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rep.cascade_images = static_cast<int>(cascade_images.size());
@@ -191,6 +202,33 @@ PoseEstimator<M, Learner, Learner> train_lie_x(const M& model, const RenderedDat
   rep.fold_seconds = fold_seconds;
   return finish_training(model, train, std::move(cascade), std::move(outputs), o, estimator_options, rep,
                          std::chrono::steady_clock::now(), report);
+}
+
+/// A new learned metric for the cascade of an estimator trained by train_lie_x (holdout mode),
+/// e.g. to try metric options without training the cascade again. `train` must be the data set the
+/// cascade was trained on: the held-out images are chosen as train_lie_x chose them, and the
+/// cascade's outputs on them start from `trained`'s initial-pose options (its area calibration
+/// included). With the options of the original training the result is that estimator, byte for
+/// byte. Cross-fitted estimators (metric_folds ≥ 2) would need their fold cascades: rejected.
+template <KinematicModel M, class Learner>
+PoseEstimator<M, Learner, Learner> retrain_metric(const M& model, const RenderedDataset<M>& train,
+                                                  const PoseEstimator<M, Learner, Learner>& trained,
+                                                  const LieXTrainingOptions& options, TrainingReport* report = nullptr) {
+  using namespace train_detail;
+  if (train.size() == 0) throw std::invalid_argument("retrain_metric: empty training set");
+  if (options.metric_folds >= 2)
+    throw std::invalid_argument("retrain_metric: metric_folds " + std::to_string(options.metric_folds) +
+                                " (cross-fitting) needs the fold cascades, which a trained estimator does not keep");
+  LieXTrainingOptions o = options;
+  o.initial = trained.options().initial;
+  std::vector<int> held_images, cascade_images;
+  holdout_split(train.size(), o.metric_holdout, held_images, cascade_images);
+  TrainingReport rep;
+  rep.cascade_images = static_cast<int>(cascade_images.size());
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<TrainingInstance<M>> outputs;
+  cascade_outputs(model, trained.cascade(), train, held_images, o, outputs);
+  return finish_training(model, train, trained.cascade(), std::move(outputs), o, trained.options(), rep, t0, report);
 }
 
 }  // namespace liex::pipeline
