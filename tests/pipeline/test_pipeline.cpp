@@ -192,6 +192,9 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   EXPECT_DOUBLE_EQ(c.training.metric.perturbation.uniform_rotation, 0.1);
   lp::apply_override(c, "perturb.scale=0.03");
   lp::apply_override(c, "perturb.power=2.5");
+  lp::apply_override(c, "perturb.reverse=0.2");
+  EXPECT_DOUBLE_EQ(c.training.metric.perturbation.reversed, 0.2);
+  EXPECT_THROW(lp::apply_override(c, "perturb.reverse=1.5"), std::invalid_argument);
   EXPECT_DOUBLE_EQ(c.training.metric.perturbation.scale_log, 0.03);
   EXPECT_DOUBLE_EQ(c.training.metric.perturbation.power, 2.5);
   EXPECT_FALSE(c.retrain_metric);

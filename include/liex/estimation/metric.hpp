@@ -9,9 +9,12 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "liex/estimation/cascade.hpp"
+#include "liex/kinematics/fitting.hpp"
 
 namespace liex {
 
@@ -22,24 +25,56 @@ namespace liex {
 /// clearly wrong poses, as the cascade's candidates do. With probability `uniform_rotation` the
 /// in-plane angle is instead uniform on (−π, π): the cascade's typical failure is a body turned the
 /// wrong way round, which small perturbations never show the metric; such turns are about the body's
-/// centroid.
+/// centroid. Beyond the paper, with probability `reversed` (serial chains only, e.g. mouse and fish)
+/// the base pose is instead the skeleton fitted, at the true scale, to the true joints taken in
+/// reverse order: a body lying on the true one but with head and tail swapped — the cascade's
+/// typical wrong-way-round output fits the silhouette like that, which a turned truth does not.
 struct PerturbationOptions {
   double translation_mm = 10.0;
   double rotation_rad = 0.8;
   double uniform_rotation = 0.25;
+  double reversed = 0.0;
   double joint_rad = 0.35;
   double scale_log = 0.06;
   double power = 1.5;
 };
+
+/// Whether joint j's parent is j − 1 for every j ≥ 1 (a serial chain from the base).
+template <KinematicModel M>
+bool is_serial_chain(const M& model) {
+  for (int j = 1; j < model.num_joints(); ++j)
+    if (model.parent(j) != j - 1) return false;
+  return true;
+}
+
+/// The pose at `scale` whose joints best fit those of (truth, scale) in reverse order (joint j on
+/// true joint J − 1 − j): the same body with head and tail swapped. The base frame's z axis keeps
+/// the truth's side up. Serial chains only.
+template <KinematicModel M>
+typename M::Params reversed_pose(const M& model, const typename M::Params& truth, typename M::Scalar scale) {
+  using S = typename M::Scalar;
+  if (!is_serial_chain(model)) throw std::invalid_argument("reversed_pose: the skeleton is not a serial chain");
+  const PoseCandidate<M> t(model, truth, scale);
+  const int n = model.num_joints();
+  std::vector<typename M::Vector3> target(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) target[static_cast<std::size_t>(j)] = t.position(n - 1 - j);
+  FitOptions<S> fo;
+  fo.fit_scale = false;
+  fo.initial_scale = scale;
+  fo.up = base_transform(model, truth).rotation().col(2);
+  return fit_pose(model, std::span<const typename M::Vector3>(target), fo).params;
+}
 
 template <KinematicModel M>
 PoseCandidate<M> perturb_pose(const M& model, const typename M::Params& truth, typename M::Scalar truth_scale,
                               const PerturbationOptions& o, Rng& rng) {
   using S = typename M::Scalar;
   const double m = std::pow(uniform01(rng), o.power);
-  typename M::Params p = truth;
+  // No draw for the reversal when it is off, so the paper's recipe keeps its random stream.
+  const bool reversed = o.reversed > 0 && uniform01(rng) < o.reversed;
+  typename M::Params p = reversed ? reversed_pose(model, truth, truth_scale) : truth;
   SE3<S> base = base_transform(model, p);
-  const bool turned = uniform01(rng) < o.uniform_rotation;
+  const bool turned = !reversed && uniform01(rng) < o.uniform_rotation;
   if (turned) {
     // Turn the whole body in the image plane about its centroid (not about the base joint), as the
     // cascade's "right place, wrong way round" candidates are.

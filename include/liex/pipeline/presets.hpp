@@ -200,8 +200,8 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
 /// Keys: K, K_t, init.scale_min, init.scale_max (the initial poses' scale range), init.area (0/1: initial
 /// scales centred on the frame's area estimate), consensus (share of K_t averaged by the consensus row, 0 = no row), consensus.radius
 /// (its radius in skeleton sizes, inf = none), C, both_faces (0/1), patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations,
-/// perturb.{shift,turn,joint,flip,scale,power} (the metric's PerturbationOptions: translation_mm, rotation_rad,
-/// joint_rad, uniform_rotation, scale_log, power), train.stride, test.stride,
+/// perturb.{shift,turn,joint,flip,reverse,scale,power} (the metric's PerturbationOptions: translation_mm, rotation_rad,
+/// joint_rad, uniform_rotation, reversed, scale_log, power), train.stride, test.stride,
 /// train.frames, test.frames, train.augment (sampler poses added per file training pose), and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
 /// with leaf = mean | mode, {cascade,metric}.surface (share of surface-relative tests), rf (0/1:
 /// run the RF baseline), liex (0/1: 0 runs the baselines only), retrain.metric (0/1: with --model, a new
@@ -268,6 +268,11 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   else if (key == "perturb.turn") t.metric.perturbation.rotation_rad = number();
   else if (key == "perturb.joint") t.metric.perturbation.joint_rad = number();
   else if (key == "perturb.flip") t.metric.perturbation.uniform_rotation = number();
+  else if (key == "perturb.reverse") {
+    t.metric.perturbation.reversed = number();
+    if (!(t.metric.perturbation.reversed >= 0 && t.metric.perturbation.reversed <= 1))
+      throw std::invalid_argument("--set perturb.reverse: '" + value + "' is not a share in [0, 1]");
+  }
   else if (key == "perturb.scale") t.metric.perturbation.scale_log = number();
   else if (key == "perturb.power") t.metric.perturbation.power = number();
   else if (key == "train.stride") c.data.train_stride = integer();
