@@ -225,6 +225,9 @@ if(LIEX_BUILD_EXAMPLES)
   add_test(NAME cli.species.mouse_quick_json COMMAND ${CMAKE_COMMAND} -E cat ${species_dir}/mouse.json)
   set_tests_properties(cli.species.mouse_quick_json PROPERTIES FIXTURES_REQUIRED species_mouse
     PASS_REGULAR_EXPRESSION "\"species\": \"mouse\",\n  \"preset\": \"quick\",\n  \"n_train\": [0-9]+,\n  \"n_test\": [0-9]+,\n  \"methods\": {\n    \"rf\": {\n      \"mean_joint_error_mm\": [0-9.]+,\n      \"fps\": [0-9.]+")
+  add_test(NAME cli.species.mouse_quick_frame_errors COMMAND ${CMAKE_COMMAND} -E cat ${species_dir}/mouse/frame_errors.csv)
+  set_tests_properties(cli.species.mouse_quick_frame_errors PROPERTIES FIXTURES_REQUIRED species_mouse
+    PASS_REGULAR_EXPRESSION "^frame,origin,[a-z_,]*liex_mm,liex_consensus_mm,liex_predicted_mm,liex_best_candidate_mm\n0,[^\n]+,[0-9.e+-]+\n1,")
   # --model: the saved quick model evaluated again without training (no training frames rendered).
   add_test(NAME cli.species.mouse_saved_model
     COMMAND liex-mouse --preset quick --quiet --threads 2 --model ${species_dir}/mouse/model.liexmodel --set rf=0 --set cnn=0

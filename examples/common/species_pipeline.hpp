@@ -117,20 +117,24 @@ void plan_poses(const M& model, const liex::pipeline::PipelineConfig& c, const S
   }
 }
 
-/// Writes per-frame errors of every method as CSV, and `confidence`'s predicted error (Lie-X's; the
-/// last method when null).
+/// Writes per-frame errors of every method as CSV, `confidence`'s predicted error (Lie-X's; the
+/// last method when null) and, when given, the error of each frame's best Lie-X candidate.
 inline void write_frame_errors(const std::filesystem::path& path, const std::vector<const liex::pipeline::MethodResult*>& ms,
-                               const std::vector<std::string>& origin, const liex::pipeline::MethodResult* confidence) {
+                               const std::vector<std::string>& origin, const liex::pipeline::MethodResult* confidence,
+                               const std::vector<double>* best_candidate = nullptr) {
   if (!confidence) confidence = ms.back();
+  if (best_candidate && best_candidate->size() != origin.size()) best_candidate = nullptr;
   std::ofstream f(path);
   if (!f) throw std::runtime_error(path.string() + ": cannot open for writing");
   f << "frame,origin";
   for (const auto* m : ms) f << ',' << m->name << "_mm";
-  f << ",liex_predicted_mm\n";
+  f << ",liex_predicted_mm" << (best_candidate ? ",liex_best_candidate_mm" : "") << '\n';
   for (std::size_t i = 0; i < origin.size(); ++i) {
     f << i << ',' << origin[i];
     for (const auto* m : ms) f << ',' << m->errors.per_frame_mean_mm[i];
-    f << ',' << confidence->predicted_error_mm[i] << '\n';
+    f << ',' << confidence->predicted_error_mm[i];
+    if (best_candidate) f << ',' << (*best_candidate)[i];
+    f << '\n';
   }
 }
 
@@ -378,7 +382,8 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
       const std::filesystem::path out = s.out;
       std::filesystem::create_directories(out);
       liex::write_svg(out / "cdf.svg", lp::cdf_plot(name + " (" + s.preset + "): cumulative mean joint error", methods));
-      write_frame_errors(out / "frame_errors.csv", methods, test.origin, estimator ? &r_liex : nullptr);
+      write_frame_errors(out / "frame_errors.csv", methods, test.origin, estimator ? &r_liex : nullptr,
+                         estimator ? &agreement.frame_oracle_mm : nullptr);
       // Overlays of the first test frames: truth green, Lie-X yellow.
       for (std::size_t f = 0; estimator && f < test.full_frames.size() && f < static_cast<std::size_t>(test.size()); ++f) {
         auto truth = liex::make_joint_array<typename M::Vector3>(model, M::Vector3::Zero());

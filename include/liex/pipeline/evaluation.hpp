@@ -72,6 +72,7 @@ struct MetricAgreement {
   double spearman = 0;             ///< over all test candidates pooled
   double within_frame_spearman = 0;  ///< mean over frames of the ρ among one frame's K_t candidates
   double oracle_error_mm = 0;      ///< mean error of the best candidate in hindsight (what a perfect metric reaches)
+  std::vector<double> frame_oracle_mm;  ///< per test frame: its best candidate's error
   int candidates = 0;
 };
 
@@ -94,6 +95,7 @@ MethodResult run_lie_x(const std::string& name, PoseEstimator<M, L1, L2>& estima
   EstimatorWorkspace<M> ws;
   std::size_t nodes = 0;
   std::vector<double> scores, truths;
+  if (agreement) agreement->frame_oracle_mm.clear();
   double seconds = 0, oracle = 0, within = 0;
   int within_frames = 0;
   for (int f = 0; f < test.size(); ++f) {
@@ -115,6 +117,7 @@ MethodResult run_lie_x(const std::string& name, PoseEstimator<M, L1, L2>& estima
         best = std::min(best, truths.back());
       }
       oracle += best;
+      agreement->frame_oracle_mm.push_back(best);
       const double rho = spearman_correlation(std::span<const double>(scores).subspan(first),
                                               std::span<const double>(truths).subspan(first));
       if (std::isfinite(rho)) within += rho, ++within_frames;
