@@ -161,7 +161,13 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     c.training.quiet = s.quiet;
     c.training.cascade.name = std::string(liex::render::species_name(species)) + " cascade";
     const std::string name(liex::render::species_name(species));
-    const auto setup = liex::render::setups::for_species(species);
+    auto setup = liex::render::setups::for_species(species);
+    if (c.mouse_tail) {
+      liex::render::MouseBodyParams body;
+      body.tail = true;
+      body.tail_floor_mm = static_cast<float>(liex::render::setups::mouse_floor_mm);
+      setup.body = liex::render::MouseBody(body);
+    }
 
     using Forest = liex::learn::RandomForestRegressor<liex::PoseIndexedFeature>;
     using Estimator = liex::PoseEstimator<M, Forest, Forest>;
@@ -370,6 +376,7 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
                          {"metric_depth", c.training.metric_forest.tree.max_depth},
                          {"patch_mm", 2 * c.training.cascade.sampling.half_x},
                          {"seed", s.seed}};
+    if (c.mouse_tail) doc["parameters"]["mouse_tail"] = true;
     if (estimator && trained_here)
       doc["training_seconds"] = {{"cascade", trep.cascade_seconds}, {"metric", trep.metric_seconds}, {"rf", rf_seconds}};
     else

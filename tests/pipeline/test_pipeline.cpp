@@ -200,6 +200,12 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   EXPECT_FALSE(c.retrain_metric);
   lp::apply_override(c, "retrain.metric=1");
   EXPECT_TRUE(c.retrain_metric);
+  auto m = lp::make_config(liex::render::Species::mouse, lp::Preset::quick);
+  EXPECT_FALSE(m.mouse_tail);
+  lp::apply_override(m, "render.tail=1");
+  EXPECT_TRUE(m.mouse_tail);
+  auto fish_quick = lp::make_config(liex::render::Species::fish, lp::Preset::quick);
+  EXPECT_THROW(lp::apply_override(fish_quick, "render.tail=1"), std::invalid_argument);
   EXPECT_DOUBLE_EQ(c.consensus_fraction, 0.25);
   lp::apply_override(c, "consensus=0.5");
   EXPECT_DOUBLE_EQ(c.consensus_fraction, 0.5);

@@ -100,6 +100,36 @@ TEST(RenderBodies, MouseStandsOnTheFloorFacingUp) {
   }
 }
 
+TEST(RenderBodies, MouseTailRunsBackFromTheRootToTheFloor) {
+  const RenderSetup setup = setups::mouse();
+  RandomPoseSource source = make_pose_source(setup);
+  MouseBodyParams with_tail;
+  with_tail.tail = true;
+  with_tail.tail_floor_mm = static_cast<float>(setups::mouse_floor_mm);
+  EXPECT_FALSE(MouseBodyParams{}.tail);  // the paper's body by default
+  liex::Rng rng(8);
+  Scene plain, tailed;
+  for (int i = 0; i < liex_render_test::workload(30, 10); ++i) {
+    const PoseSample& s = source.sample(rng);
+    plain.clear();
+    tailed.clear();
+    build_body(setup.body, s.frame_span(), plain);
+    build_body(BodyModel{MouseBody(with_tail)}, s.frame_span(), tailed);
+    ASSERT_EQ(tailed.primitives().size(), plain.primitives().size() + 2);
+    float lowest = -1e9f;
+    for (const Primitive& p : tailed.primitives()) lowest = std::max(lowest, p.support(Eigen::Vector3f::UnitZ()));
+    EXPECT_NEAR(lowest, setups::mouse_floor_mm, 1e-2);  // the tail lies on the floor
+    // A point of the lying part: level behind the root, away from joint 1, just above the floor.
+    Eigen::Vector3d back = s.position(0) - s.position(1);
+    back.z() = 0;
+    Eigen::Vector3d on_tail = s.position(0) + (with_tail.tail_drop_mm + 0.5 * with_tail.tail_lie_mm) * back.normalized();
+    on_tail.z() = setups::mouse_floor_mm - 0.5;
+    EXPECT_FALSE(plain.contains(on_tail.cast<float>(), 1e-3f));
+    // (Within the tail's radius: the lying part starts where the sloping part meets the floor.)
+    EXPECT_TRUE(tailed.contains(on_tail.cast<float>(), 1.0f)) << "pose " << i;
+  }
+}
+
 TEST(RenderBodies, FishSizeAndWidthMatchTheProfile) {
   // A straight 30 mm fish seen from above: its silhouette is ≈ 30 + 2·0.5 mm long and 2·1.95 mm wide.
   const RenderSetup setup = setups::fish();

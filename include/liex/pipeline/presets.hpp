@@ -81,6 +81,9 @@ struct PipelineConfig {
   /// With a loaded model (--model): train a new learned metric for its cascade on this run's
   /// training set (pipeline::retrain_metric; the data, seed and preset must be the model's own).
   bool retrain_metric = false;
+  /// Mouse only, beyond the paper: render the mouse with a tail (render::MouseBodyParams::tail), in
+  /// training and test frames alike. Off by default.
+  bool mouse_tail = false;
   CnnParams cnn;  ///< the CNN baseline (programs built with LIEX_WITH_CNN)
 };
 
@@ -205,7 +208,7 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
 /// train.frames, test.frames, train.augment (sampler poses added per file training pose), and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
 /// with leaf = mean | mode, {cascade,metric}.surface (share of surface-relative tests), rf (0/1:
 /// run the RF baseline), liex (0/1: 0 runs the baselines only), retrain.metric (0/1: with --model, a new
-/// metric for the loaded cascade), rf.{f1,f2}.{trees,depth,features}, cnn (0/1: run the CNN baseline where built)
+/// metric for the loaded cascade), render.tail (0/1, mouse: render a tail), rf.{f1,f2}.{trees,depth,features}, cnn (0/1: run the CNN baseline where built)
 /// and cnn.{epochs,input,width,fc,batch,lr,wd,dropout,scale,threads} (scale: fixed target unit in mm, 0 = crop
 /// width; threads: LibTorch's, 0 = all cores).
 inline void apply_override(PipelineConfig& c, const std::string& assignment) {
@@ -287,6 +290,10 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   else if (key == "rf") c.run_rf = integer() != 0;
   else if (key == "liex") c.run_liex = integer() != 0;
   else if (key == "retrain.metric") c.retrain_metric = integer() != 0;
+  else if (key == "render.tail") {
+    if (c.species != render::Species::mouse) throw std::invalid_argument("--set render.tail: only the mouse has a tail");
+    c.mouse_tail = integer() != 0;
+  }
   else if (key == "cnn") c.cnn.run = integer() != 0;
   else if (key == "cnn.epochs") c.cnn.epochs = integer();
   else if (key == "cnn.input") c.cnn.input = integer();

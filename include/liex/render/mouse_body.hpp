@@ -22,6 +22,7 @@
 // per-frame spine lengths (41–73 mm) vary mostly by stretching and crouching, not by body size.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <span>
@@ -53,6 +54,16 @@ struct MouseBodyParams {
   float ear_position = 0.15f;
   Eigen::Vector3f ear_offset{6.5f, 0.0f, 4.5f};      ///< lateral (±), along, dorsal
   Eigen::Vector3f ear_semi_axes{3.5f, 1.5f, 3.5f};
+  /// Beyond the paper's body, off by default: a tail leaving the tail root's cross-section centre
+  /// backwards (away from joint 1, level) and down to the floor at camera depth `tail_floor_mm`,
+  /// reached `tail_drop_mm` behind the root, then lying on it for `tail_lie_mm` more; round, radius
+  /// tail_radius[0] at the root, [1] where it meets the floor, [2] at its end (mm at the nominal
+  /// spine, scaled like the body). The tail marks the body's back end for a top camera.
+  bool tail = false;
+  float tail_floor_mm = 880.0f;
+  float tail_drop_mm = 25.0f;
+  float tail_lie_mm = 40.0f;
+  std::array<float, 3> tail_radius{2.2f, 1.6f, 1.0f};
 };
 
 class MouseBody {
@@ -94,6 +105,20 @@ class MouseBody {
       const V3 ax = (centre[j + 1] - centre[j]).normalized();
       body_detail::add_segment(scene, centre[j], w0, centre[j + 1], w1, body_detail::orthogonal_to(dorsal[j], ax),
                                aspect);
+    }
+    if (p_.tail) {
+      V3 back = p[0] - p[1];
+      back.z() = 0.0f;  // level: along the floor (camera z is depth)
+      if (back.squaredNorm() > 0.0f) {
+        back.normalize();
+        const float r0 = k * p_.tail_radius[0], r1 = k * p_.tail_radius[1], r2 = k * p_.tail_radius[2];
+        V3 touch = centre[0] + p_.tail_drop_mm * back;
+        touch.z() = std::max(centre[0].z(), p_.tail_floor_mm - r1);
+        V3 end = touch + p_.tail_lie_mm * back;
+        end.z() = std::max(centre[0].z(), p_.tail_floor_mm - r2);
+        scene.add(Primitive::round_cone(centre[0], r0, touch, r1));
+        scene.add(Primitive::round_cone(touch, r1, end, r2));
+      }
     }
     // Head and ears, in the frame (lateral, along, dorsal) of the 3 → 4 bone.
     const V3 fwd = (p[4] - p[3]).normalized();
