@@ -126,12 +126,13 @@ inline void holdout_split(int n, double fraction, std::vector<int>& held_images,
 }
 
 /// Trains the metric on perturbed truths plus `outputs` and assembles the estimator.
+/// `metric_only`: the cascade was trained before (retrain_metric), which the summary line says.
 template <KinematicModel M, class Learner>
 PoseEstimator<M, Learner, Learner> finish_training(const M& model, const RenderedDataset<M>& train,
                                                    Cascade<M, Learner> cascade, std::vector<TrainingInstance<M>> outputs,
                                                    const LieXTrainingOptions& o, const EstimatorOptions& estimator_options,
                                                    TrainingReport rep, std::chrono::steady_clock::time_point t0,
-                                                   TrainingReport* report) {
+                                                   TrainingReport* report, bool metric_only = false) {
   MetricOptions mo = o.metric;
   mo.seed = mix_seed(o.seed ^ 0x3E721Cull);
   mo.quiet = o.quiet;
@@ -140,7 +141,7 @@ PoseEstimator<M, Learner, Learner> finish_training(const M& model, const Rendere
   auto metric = LearnedMetric<M, Learner>::train(model, train.examples, mo, mf, outputs);
   rep.metric_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rep.metric_samples = train.size() * std::max(1, mo.perturbations_per_image) + static_cast<int>(outputs.size());
-  if (!o.quiet && rep.cascade_instances == 0)  // retrain_metric: the cascade was trained before
+  if (!o.quiet && metric_only)
     std::fprintf(stderr, "[train] metric %.1f s (%d samples) for a trained cascade\n", rep.metric_seconds, rep.metric_samples);
   else if (!o.quiet)
     std::fprintf(stderr, "[train] cascade %.1f s (%d images, %d instances)%s, metric %.1f s (%d samples)\n",
@@ -228,7 +229,8 @@ PoseEstimator<M, Learner, Learner> retrain_metric(const M& model, const Rendered
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<TrainingInstance<M>> outputs;
   cascade_outputs(model, trained.cascade(), train, held_images, o, outputs);
-  return finish_training(model, train, trained.cascade(), std::move(outputs), o, trained.options(), rep, t0, report);
+  return finish_training(model, train, trained.cascade(), std::move(outputs), o, trained.options(), rep, t0, report,
+                         /*metric_only=*/true);
 }
 
 }  // namespace liex::pipeline
