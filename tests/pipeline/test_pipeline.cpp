@@ -153,6 +153,11 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   EXPECT_DOUBLE_EQ(lp::make_config(liex::render::Species::fish, lp::Preset::quick).data.train_augment, 0.0);
   EXPECT_DOUBLE_EQ(lp::make_config(liex::render::Species::hand, lp::Preset::standard).data.train_augment, 0.0);
   EXPECT_DOUBLE_EQ(lp::make_config(liex::render::Species::mouse, lp::Preset::quick).data.train_augment, 0.0);
+  // Mouse standard / paper: 24 held-out cascade outputs per image for the metric (session 13).
+  EXPECT_EQ(lp::make_config(liex::render::Species::mouse, lp::Preset::standard).training.metric_outputs_per_image, 24);
+  EXPECT_EQ(lp::make_config(liex::render::Species::mouse, lp::Preset::paper).training.metric_outputs_per_image, 24);
+  EXPECT_EQ(lp::make_config(liex::render::Species::mouse, lp::Preset::quick).training.metric_outputs_per_image, 4);
+  EXPECT_EQ(lp::make_config(liex::render::Species::fish, lp::Preset::standard).training.metric_outputs_per_image, 8);
   // The fish (every preset) centres its initial scales on the area estimate, ŝ·U[0.95, 1.05]; the
   // mouse and the hand keep the paper's U[0.9, 1.1] around the model's scale.
   for (const auto preset : {lp::Preset::quick, lp::Preset::standard, lp::Preset::paper}) {

@@ -151,6 +151,12 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
       c.data.test_stride = quick ? 20 : paper ? 1 : 4;
       c.view.foreground.far = static_cast<float>(render::setups::mouse_floor_mm - 4.0);
       patch(c, 100.0f);
+      // Beyond the paper: three times the cascade's held-out outputs (24 per held-out image) in the
+      // metric's training set — its realistic wrong-way-round candidates. Chosen on the validation
+      // split (session 13, train S1 → test S2, paper structure): Lie-X 7.368 → 7.247 mm, consensus
+      // 6.427 → 6.159 mm, ρ 0.647 → 0.709, reversed picks 17 → 13 (the fish's validation did not gain
+      // from it in session 12: Lie-X 0.946 → 0.967 mm).
+      if (!quick) t.metric_outputs_per_image = 24;
       break;
     }
     case render::Species::fish: {
