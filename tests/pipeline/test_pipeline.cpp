@@ -167,9 +167,18 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
       EXPECT_DOUBLE_EQ(init->scale_min, 0.95);
       EXPECT_DOUBLE_EQ(init->scale_max, 1.05);
     }
+    // The fish (every preset): half the cascade's and the metric's tests surface-relative, and the
+    // metric's perturbations small (session 14).
+    EXPECT_FLOAT_EQ(f.training.cascade.sampling.surface_fraction, 0.5f);
+    EXPECT_FLOAT_EQ(f.training.metric.sampling.surface_fraction, 0.5f);
+    EXPECT_DOUBLE_EQ(f.training.metric.perturbation.translation_mm, 2.0);
+    EXPECT_DOUBLE_EQ(f.training.metric.perturbation.uniform_rotation, 0.0);
     for (const auto species : {liex::render::Species::mouse, liex::render::Species::hand}) {
       const auto o = lp::make_config(species, preset);
       EXPECT_FALSE(o.training.scale_from_area);
+      EXPECT_FLOAT_EQ(o.training.cascade.sampling.surface_fraction, 0.25f);
+      EXPECT_FLOAT_EQ(o.training.metric.sampling.surface_fraction, 0.25f);
+      EXPECT_DOUBLE_EQ(o.training.metric.perturbation.translation_mm, 10.0);
       EXPECT_DOUBLE_EQ(o.training.initial.scale_min, 0.9);
     }
   }

@@ -157,6 +157,12 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
       // 6.427 → 6.159 mm, ρ 0.647 → 0.709, reversed picks 17 → 13 (the fish's validation did not gain
       // from it in session 12: Lie-X 0.946 → 0.967 mm).
       if (!quick) t.metric_outputs_per_image = 24;
+      // Beyond the paper: a quarter of the cascade's and the metric's candidate tests are
+      // surface-relative (see the fish below). Chosen on the validation split (session 14, paper
+      // structure, train S1 → S2): w/o metric 10.833 → 10.426 mm, Lie-X 7.247 → 6.373, consensus
+      // 6.159 → 6.019, ρ 0.709 → 0.727. A half, in the metric alone, fitted the well-placed bodies
+      // better still but doubled the head/tail-reversed picks (13 → 25 of 287 frames; Lie-X 7.181).
+      t.cascade.sampling.surface_fraction = t.metric.sampling.surface_fraction = 0.25f;
       break;
     }
     case render::Species::fish: {
@@ -177,6 +183,20 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
       // (S2 28.5 mm, S3 30.0, S4 24.3), and the cascade never changes a candidate's scale.
       t.scale_from_area = true;
       for (auto* init : {&t.initial, &c.estimator.initial}) init->scale_min = 0.95, init->scale_max = 1.05;
+      // Beyond the paper: half the candidate tests of the cascade and of the metric are
+      // surface-relative (PoseFeatureKind::surface: observed depth behind an offset point minus the
+      // point's own depth). A depth difference reads two pixels, so it cannot see how far a
+      // candidate lies in front of or behind the body; the surface test sees it. And the metric
+      // learns from small perturbations of the truth (its candidates to rank lie within about a
+      // millimetre of it: mean true error of its training poses 7.85 → 1.70 mm). Chosen on the
+      // validation splits before the test set was run (session 14, paper structure, train S2 → S3 /
+      // S3 × 0.85): Lie-X 0.946 → 0.331 / 0.891 → 0.365 mm, consensus 0.575 → 0.232 / 0.562 → 0.289,
+      // w/o metric 1.000 → 0.881, ρ 0.498 → 0.821.
+      t.cascade.sampling.surface_fraction = t.metric.sampling.surface_fraction = 0.5f;
+      t.metric.perturbation.translation_mm = 2.0;
+      t.metric.perturbation.rotation_rad = 0.15;
+      t.metric.perturbation.joint_rad = 0.07;
+      t.metric.perturbation.uniform_rotation = 0.0;
       break;
     }
     case render::Species::hand: {
@@ -186,6 +206,10 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
       patch(c, 100.0f);
       if (paper) mf.tree.max_depth = 20;
       if (!quick) c.estimator.candidates = 20;
+      // The mouse's share of surface-relative tests (session 14), taken for the hand without a
+      // validation split of its own (the hand's sampled test set is its only held-out set); like the
+      // mouse it uses a 100 mm patch and its errors mix gross (turned) and fine (fit) ones.
+      t.cascade.sampling.surface_fraction = t.metric.sampling.surface_fraction = 0.25f;
       break;
     }
   }
