@@ -44,6 +44,10 @@ const FishEstimator& tiny_fish_estimator() {
       f->tree.candidate_thresholds = 6;
     }
     t.metric.perturbations_per_image = 4;
+    // The paper's wide perturbations: the fish preset's small ones (docs/pipelines.md session 14)
+    // assume candidates within about a millimetre of the truth, which this one-round cascade of
+    // two depth-8 trees does not give (mean error below: 12.54 mm with them, 11.76 mm with these).
+    t.metric.perturbation = PerturbationOptions{};
     t.metric_outputs_per_image = 2;
     t.threads = 2;
     c.estimator.candidates = 4;
@@ -139,6 +143,7 @@ TEST(FishPipeline, EstimatedTracksHaveTheTruthsLengthFinitePosesAndLieNearIt) {
   ASSERT_FALSE(sum.by_fish.empty());
   // A tiny estimator, but its poses are where the fish is: well under a body length (30 mm) from the
   // truth. A wrong tank ↔ camera conversion would put them ≈ 800 mm off.
+  std::printf("tiny fish estimator on the generated actions: mean joint error %.3f mm\n", total.mean_mm());
   EXPECT_LT(total.mean_mm(), 12.0);
   EXPECT_GT(total.mean_mm(), 0.0);
 }
