@@ -248,13 +248,18 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     consensus.consensus_fraction = c.consensus_fraction;
     consensus.consensus_radius = c.consensus_radius;
     const bool run_consensus = c.consensus_fraction > 0;
-    lp::MethodResult r_single, r_average, r_liex, r_consensus, r_rf;
+    // With a head/tail check (beyond the paper) also the pick of the metric alone.
+    const bool run_unchecked = estimator && estimator->head_tail_check() && c.estimator.head_tail_check;
+    auto unchecked = c.estimator;
+    unchecked.head_tail_check = false;
+    lp::MethodResult r_single, r_average, r_liex, r_consensus, r_rf, r_unchecked;
     lp::MetricAgreement agreement;
     if (estimator) {
       r_single = lp::run_lie_x("liex_single_init", *estimator, single, test, test_seed, eval);
       r_average = lp::run_lie_x("liex_no_metric", *estimator, average, test, test_seed, eval);
       r_liex = lp::run_lie_x("liex", *estimator, c.estimator, test, test_seed, eval, &agreement);
       if (run_consensus) r_consensus = lp::run_lie_x("liex_consensus", *estimator, consensus, test, test_seed, eval);
+      if (run_unchecked) r_unchecked = lp::run_lie_x("liex_no_head_tail", *estimator, unchecked, test, test_seed, eval);
     }
     std::vector<const lp::MethodResult*> methods;
     std::vector<std::string> labels;
@@ -284,6 +289,10 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
         methods.push_back(&r_consensus);
         labels.push_back("Lie-X, metric consensus (beyond)");
       }
+      if (run_unchecked) {
+        methods.push_back(&r_unchecked);
+        labels.push_back("Lie-X w/o head/tail check (beyond)");
+      }
     }
 
     if (need_train)
@@ -306,6 +315,9 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
       std::printf("training: cascade %.1f s (%d images × K = %d, C = %d), metric %.1f s (%d samples)\n", trep.cascade_seconds,
                   trep.cascade_images, c.training.initial_poses, c.training.cascade.rounds, trep.metric_seconds,
                   trep.metric_samples);
+    if (estimator && trained_here && estimator->head_tail_check())
+      std::printf("training: head/tail check %.1f s (reversed poses %.2f mm off)\n", trep.head_tail_seconds,
+                  static_cast<double>(estimator->head_tail_check()->reversed_error_mm()));
     std::printf("%-36s %14s %10s %14s\n", "method", "mean error mm", "fps (1 thr)", "nodes/frame");
     for (std::size_t i = 0; i < methods.size(); ++i)
       std::printf("%-36s %14.3f %10.1f %14.0f\n", labels[i].c_str(), methods[i]->errors.mean_joint_error_mm, methods[i]->fps,
@@ -378,7 +390,7 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
                          {"seed", s.seed}};
     if (c.mouse_tail) doc["parameters"]["mouse_tail"] = true;
     if (estimator && trained_here)
-      doc["training_seconds"] = {{"cascade", trep.cascade_seconds}, {"metric", trep.metric_seconds}, {"rf", rf_seconds}};
+      doc["training_seconds"] = {{"cascade", trep.cascade_seconds}, {"metric", trep.metric_seconds}, {"head_tail", trep.head_tail_seconds}, {"rf", rf_seconds}};
     else
       doc["training_seconds"] = {{"rf", rf_seconds}};
 #if LIEX_WITH_CNN

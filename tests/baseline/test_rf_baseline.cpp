@@ -20,12 +20,6 @@ namespace {
 using Mouse = liex::MouseSkeleton;
 using MouseBaseline = liex::baseline::RFBaseline<Mouse>;
 
-liex::ObjectViewOptions mouse_view() {
-  liex::ObjectViewOptions o;
-  o.foreground.far = static_cast<float>(liex::render::setups::mouse_floor_mm - 4.0);  // floor at 880 mm
-  return o;
-}
-
 /// Tiny forests: seconds to train under ASan.
 liex::baseline::RFBaselineParams small_params() {
   liex::baseline::RFBaselineParams p;
@@ -79,8 +73,8 @@ double naive_error(const M& model, const liex::baseline::RFBaseline<M>& rf, cons
 class RFBaselineMouse : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    train_ = new liex_test::RenderedSet<Mouse>(liex_test::render_set(model(), liex::render::Species::mouse, 200, 11, mouse_view()));
-    test_ = new liex_test::RenderedSet<Mouse>(liex_test::render_set(model(), liex::render::Species::mouse, 30, 12, mouse_view()));
+    train_ = new liex_test::RenderedSet<Mouse>(liex_test::render_set(model(), liex::render::Species::mouse, 200, 11, liex_test::mouse_view()));
+    test_ = new liex_test::RenderedSet<Mouse>(liex_test::render_set(model(), liex::render::Species::mouse, 30, 12, liex_test::mouse_view()));
     rf_ = new MouseBaseline(MouseBaseline::train(model(), train_->examples, small_params()));
   }
   static void TearDownTestSuite() {
@@ -204,7 +198,7 @@ TEST_F(RFBaselineMouse, TrainingIsIdenticalForOneAndTwoThreads) {
 TEST(RFBaseline, RejectsBadInput) {
   const Mouse m;
   EXPECT_THROW((void)MouseBaseline::train(m, {}, small_params()), std::invalid_argument);
-  const auto set = liex_test::render_set(m, liex::render::Species::mouse, 3, 5, mouse_view());
+  const auto set = liex_test::render_set(m, liex::render::Species::mouse, 3, 5, liex_test::mouse_view());
   const auto rf = MouseBaseline::train(m, set.examples, small_params());
   liex::DepthImage empty(8, 8);
   liex::DepthView view{&empty, set.examples[0].view.camera};

@@ -11,6 +11,13 @@
 
 namespace liex_test {
 
+/// The mouse set-up's preprocessing: the floor (880 mm) and everything behind it is background.
+inline liex::ObjectViewOptions mouse_view() {
+  liex::ObjectViewOptions o;
+  o.foreground.far = static_cast<float>(liex::render::setups::mouse_floor_mm - 4.0);
+  return o;
+}
+
 template <liex::KinematicModel M>
 struct RenderedSet {
   std::deque<liex::DepthImage> crops;  // deque: views keep pointing at their crops

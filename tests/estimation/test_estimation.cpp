@@ -15,12 +15,6 @@ namespace {
 using Model = liex::MouseSkeleton;
 using Forest = liex::learn::RandomForestRegressor<liex::PoseIndexedFeature>;
 
-liex::ObjectViewOptions mouse_view() {
-  liex::ObjectViewOptions o;
-  o.foreground.far = static_cast<float>(liex::render::setups::mouse_floor_mm - 4.0);  // floor at 880 mm
-  return o;
-}
-
 double mean_error(const Model& model, const liex::JointArray<Model, Eigen::Vector3d>& p,
                   const liex::TrainingExample<Model>& ex) {
   double s = 0;
@@ -30,8 +24,8 @@ double mean_error(const Model& model, const liex::JointArray<Model, Eigen::Vecto
 
 TEST(Estimation, MouseCascadeAndMetricBeatTheirAblations) {
   const Model model;
-  const auto train = liex_test::render_set(model, liex::render::Species::mouse, 300, 1, mouse_view());
-  const auto test = liex_test::render_set(model, liex::render::Species::mouse, 40, 2, mouse_view());
+  const auto train = liex_test::render_set(model, liex::render::Species::mouse, 300, 1, liex_test::mouse_view());
+  const auto test = liex_test::render_set(model, liex::render::Species::mouse, 40, 2, liex_test::mouse_view());
 
   // Algorithm 2 on K = 6 initial poses per training image.
   std::vector<liex::TrainingInstance<Model>> instances;
@@ -60,7 +54,7 @@ TEST(Estimation, MouseCascadeAndMetricBeatTheirAblations) {
   mp.tree.candidate_features = 200;
   // The metric learns from perturbed truths and from the cascade's own candidates on images the
   // cascade was not trained on (on its training images it rarely shows its failure modes).
-  const auto held_out = liex_test::render_set(model, liex::render::Species::mouse, 150, 5, mouse_view());
+  const auto held_out = liex_test::render_set(model, liex::render::Species::mouse, 150, 5, liex_test::mouse_view());
   std::vector<liex::TrainingInstance<Model>> outputs;
   for (std::size_t e = 0; e < held_out.examples.size(); ++e) {
     liex::initial_poses(model, held_out.starts[e], 8, rng, init);

@@ -19,12 +19,6 @@ namespace {
 using Model = liex::MouseSkeleton;
 using Forest = liex::learn::RandomForestRegressor<liex::PoseIndexedFeature>;
 
-liex::ObjectViewOptions mouse_view() {
-  liex::ObjectViewOptions o;
-  o.foreground.far = static_cast<float>(liex::render::setups::mouse_floor_mm - 4.0);
-  return o;
-}
-
 liex::LearnedMetric<Model, Forest> train_metric(const Model& model, const liex_test::RenderedSet<Model>& train,
                                                 float surface_fraction) {
   liex::MetricOptions mo;
@@ -67,8 +61,8 @@ double depth_shift_response(const Model& model, const liex::LearnedMetric<Model,
 
 TEST(MetricSurface, SurfaceTestsSeeACandidatesDepthError) {
   const Model model;
-  const auto train = liex_test::render_set(model, liex::render::Species::mouse, 200, 21, mouse_view());
-  const auto test = liex_test::render_set(model, liex::render::Species::mouse, 30, 22, mouse_view());
+  const auto train = liex_test::render_set(model, liex::render::Species::mouse, 200, 21, liex_test::mouse_view());
+  const auto test = liex_test::render_set(model, liex::render::Species::mouse, 30, 22, liex_test::mouse_view());
   const auto plain = train_metric(model, train, 0.0f);
   const auto surface = train_metric(model, train, 0.5f);
   const double plain_far = depth_shift_response(model, plain, test, 4.0);

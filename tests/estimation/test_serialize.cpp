@@ -137,6 +137,59 @@ TEST_F(ModelFiles, EstimatorRoundTripPredictsIdenticallyAndResavesIdentically) {
   EXPECT_EQ(info.skeleton_scale, 1.0);
 }
 
+TEST_F(ModelFiles, EstimatorWithHeadTailCheckRoundTripsWithItsSwitch) {
+  // The tiny estimator plus a tiny head/tail check (its mean-leaf forest trained on 2 pairs per image).
+  TinyEstimator checked = *estimator_;
+  liex::HeadTailCheckOptions ho;
+  ho.pairs_per_image = 2;
+  auto fp = liex_test::tiny_forest_params();
+  fp.tree.leaf_mode = liex::learn::LeafMode::mean;
+  checked.set_head_tail_check(liex::HeadTailCheck<TinyModel, TinyForest>::train(*model_, train_->examples, ho, fp));
+  ASSERT_TRUE(checked.head_tail_check());
+  const auto path = temp_path("checked.liex"), plain = temp_path("plain.liex");
+  liex::save_estimator(path, checked);
+  liex::save_estimator(plain, *estimator_);
+  const auto loaded = liex::load_estimator<TinyModel, TinyForest, TinyForest>(path, *model_);
+  ASSERT_TRUE(loaded.head_tail_check());
+  EXPECT_TRUE(loaded.options().head_tail_check);
+  EXPECT_EQ(loaded.head_tail_check()->reversed_error_mm(), checked.head_tail_check()->reversed_error_mm());
+  // A file without a check loads without one (the format of estimators before the check existed).
+  const auto plain_loaded = liex::load_estimator<TinyModel, TinyForest, TinyForest>(plain, *model_);
+  EXPECT_FALSE(plain_loaded.head_tail_check());
+  liex::EstimatorWorkspace<TinyModel> ws_a, ws_b, ws_c;
+  auto off = checked;
+  auto o = off.options();
+  o.head_tail_check = false;
+  off.set_options(o);
+  for (std::size_t e = 0; e < test_->examples.size(); ++e) {
+    liex::Rng ra = liex::make_stream(7, e), rb = liex::make_stream(7, e), rc = liex::make_stream(7, e);
+    const auto a = checked.estimate_view(test_->examples[e].view, test_->starts[e], ra, ws_a);
+    const auto b = loaded.estimate_view(test_->examples[e].view, test_->starts[e], rb, ws_b);
+    EXPECT_EQ(a.predicted_error_mm, b.predicted_error_mm) << "frame " << e;
+    EXPECT_EQ(a.chosen, b.chosen);
+    for (int j = 0; j < model_->num_joints(); ++j) EXPECT_EQ(a.positions[j], b.positions[j]) << "frame " << e;
+    // Switched off, the check leaves the metric's scores (as without a check); on, every expected
+    // error is at least the metric's prediction.
+    const auto c = off.estimate_view(test_->examples[e].view, test_->starts[e], rc, ws_c);
+    liex::Rng rd = liex::make_stream(7, e);
+    liex::EstimatorWorkspace<TinyModel> ws_d;
+    const auto d = estimator_->estimate_view(test_->examples[e].view, test_->starts[e], rd, ws_d);
+    EXPECT_EQ(c.predicted_error_mm, d.predicted_error_mm) << "frame " << e;
+    EXPECT_EQ(c.chosen, d.chosen);
+    ASSERT_EQ(ws_a.scores.size(), ws_c.scores.size());
+    for (std::size_t i = 0; i < ws_a.scores.size(); ++i) EXPECT_GE(ws_a.scores[i], ws_c.scores[i]) << "candidate " << i;
+  }
+  const auto again = temp_path("checked-again.liex");
+  liex::save_estimator(again, loaded);
+  EXPECT_EQ(file_bytes(path), file_bytes(again));
+  // The switch travels with the file.
+  const auto off_path = temp_path("checked-off.liex");
+  liex::save_estimator(off_path, off);
+  const auto off_loaded = liex::load_estimator<TinyModel, TinyForest, TinyForest>(off_path, *model_);
+  EXPECT_TRUE(off_loaded.head_tail_check());
+  EXPECT_FALSE(off_loaded.options().head_tail_check);
+}
+
 TEST_F(ModelFiles, CascadeAndMetricRoundTrip) {
   const auto cpath = temp_path("cascade.liex"), mpath = temp_path("metric.liex");
   liex::save_cascade(cpath, *model_, estimator_->cascade());
@@ -216,6 +269,17 @@ TEST_F(ModelFiles, EveryKindOfBadFileGivesItsOwnError) {
   auto trailing = bytes;
   trailing.push_back(0);
   expect("trailing.liex", trailing, "trailing");
+  // An unknown section after the metric (a valid container whose payload has 8 more bytes).
+  {
+    const auto c = liex::decode_model(bytes, "good");
+    auto payload = c.payload;
+    liex::ByteWriter w;
+    w.put_string("footer");
+    const auto extra = w.take();
+    payload.insert(payload.end(), extra.begin(), extra.end());
+    expect("section.liex", liex::encode_model({c.format_version, c.kind, c.skeleton, payload}),
+           "unknown estimator section 'footer' after the metric");
+  }
   // A foreign file: a PNG.
   const auto png = temp_path("foreign.png");
   liex::DepthImage img(4, 4);

@@ -19,11 +19,7 @@ using TinyForest = liex::learn::RandomForestRegressor<liex::PoseIndexedFeature>;
 using TinyFerns = liex::learn::RandomFernRegressor<liex::PoseIndexedFeature>;
 using TinyEstimator = liex::PoseEstimator<TinyModel, TinyForest, TinyForest>;
 
-inline liex::ObjectViewOptions tiny_mouse_view() {
-  liex::ObjectViewOptions o;
-  o.foreground.far = static_cast<float>(liex::render::setups::mouse_floor_mm - 4.0);  // floor at 880 mm
-  return o;
-}
+inline liex::ObjectViewOptions tiny_mouse_view() { return mouse_view(); }
 
 inline liex::learn::ForestParams tiny_forest_params() {
   liex::learn::ForestParams fp;

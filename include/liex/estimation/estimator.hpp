@@ -8,8 +8,10 @@
 #include <numeric>
 #include <span>
 #include <memory>
+#include <optional>
 #include <vector>
 
+#include "liex/estimation/head_tail_check.hpp"
 #include "liex/estimation/initial_poses.hpp"
 #include "liex/estimation/metric.hpp"
 #include "liex/estimation/object_view.hpp"
@@ -38,6 +40,9 @@ struct EstimatorOptions {
   /// high out of the mean. +∞: no vote (the whole share). 1 was chosen on validation splits that do
   /// not touch the test sets (docs/pipelines.md, session 10).
   double consensus_radius = 1.0;
+  /// Whether a head/tail check the estimator holds (set_head_tail_check) turns the metric's
+  /// predictions into expected errors (expected_error_mm); false: the metric alone, as in the paper.
+  bool head_tail_check = true;
   InitialPoseOptions initial;
   ObjectViewOptions view;
   int threads = 1;  ///< > 1: candidates in parallel
@@ -60,6 +65,7 @@ struct EstimatorWorkspace {
   ObjectViewWorkspace view;
   std::vector<PoseCandidate<M>> candidates;
   std::vector<float> scores;
+  std::vector<float> reversed;  ///< the head/tail check's P(reversed) per candidate
   std::vector<int> order;  ///< indices of the averaged candidates
   std::vector<double> distances;  ///< metric_consensus: the shortlist's pairwise distances
   std::vector<FeatureAnchor> anchors;  ///< candidates × joints
@@ -72,6 +78,7 @@ class PoseEstimator {
  public:
   using CascadeT = Cascade<M, CascadeLearner>;
   using MetricT = LearnedMetric<M, MetricLearner>;
+  using CheckT = HeadTailCheck<M, MetricLearner>;
 
   PoseEstimator(M model, CascadeT cascade, MetricT metric, EstimatorOptions options)
       : model_(std::move(model)), cascade_(std::move(cascade)), metric_(std::move(metric)), options_(options),
@@ -81,6 +88,9 @@ class PoseEstimator {
   const CascadeT& cascade() const { return cascade_; }
   const MetricT& metric() const { return metric_; }
   const EstimatorOptions& options() const { return options_; }
+  /// The head/tail check R_o (beyond the paper), if the estimator has one.
+  const std::optional<CheckT>& head_tail_check() const { return check_; }
+  void set_head_tail_check(std::optional<CheckT> check) { check_ = std::move(check); }
   void set_options(const EstimatorOptions& o) {
     if (o.threads != options_.threads) pool_ = std::make_shared<ThreadPool>(o.threads);
     options_ = o;
@@ -113,6 +123,8 @@ class PoseEstimator {
     const int joints = model_.num_joints();
     initial_poses(model_, view, start, k, rng, ws.candidates, options_.initial);
     ws.scores.resize(static_cast<std::size_t>(k));
+    const bool check = check_.has_value() && options_.head_tail_check;
+    if (check) ws.reversed.resize(static_cast<std::size_t>(k));
     ws.anchors.resize(static_cast<std::size_t>(k) * static_cast<std::size_t>(joints));
     // Candidates are processed in chunks (at most the cascade's batch, and at least one chunk per
     // thread) whose tree walks overlap; each candidate's result is independent of the chunking.
@@ -129,9 +141,16 @@ class PoseEstimator {
       auto* visited = &ws.visited[static_cast<std::size_t>(chunk)];
       const std::span<PoseCandidate<M>* const> cs(ws.pointers.data() + first, static_cast<std::size_t>(n));
       cascade_.apply_batch(model_, view, cs, true, visited);
-      metric_.predict_batch(model_, view, std::span<const PoseCandidate<M>* const>(cs.data(), cs.size()),
-                            ws.anchors.data() + static_cast<std::ptrdiff_t>(first) * joints,
-                            ws.scores.data() + first, visited);
+      const std::span<const PoseCandidate<M>* const> scored(cs.data(), cs.size());
+      FeatureAnchor* anchors = ws.anchors.data() + static_cast<std::ptrdiff_t>(first) * joints;
+      metric_.predict_batch(model_, view, scored, anchors, ws.scores.data() + first, visited);
+      if (check) {
+        float* p = ws.reversed.data() + first;
+        check_->predict_batch(model_, view, scored, anchors, p, visited);
+        for (int i = 0; i < n; ++i)
+          ws.scores[static_cast<std::size_t>(first + i)] =
+              expected_error_mm(ws.scores[static_cast<std::size_t>(first + i)], p[i], check_->reversed_error_mm());
+      }
     };
     if (options_.threads > 1) {
       pool_->parallel_for(0, chunks, run, 1);
@@ -259,6 +278,7 @@ class PoseEstimator {
   M model_;
   CascadeT cascade_;
   MetricT metric_;
+  std::optional<CheckT> check_;
   EstimatorOptions options_;
   std::shared_ptr<ThreadPool> pool_;
   double size_mm_ = 0;

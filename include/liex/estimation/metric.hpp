@@ -103,6 +103,27 @@ PoseCandidate<M> perturb_pose(const M& model, const typename M::Params& truth, t
   return PoseCandidate<M>(model, p, scale);
 }
 
+/// A one-output pose-indexed learner (anchors: all joints) applied to several candidates, up to
+/// learn::kQueryBatch at once so that their tree walks overlap. `anchors` is scratch of
+/// min(n, kQueryBatch) × num_joints entries; out[i] receives candidate i's prediction.
+template <KinematicModel M, class Learner>
+void predict_candidates(const Learner& learner, const M& model, const DepthView& view,
+                        std::span<const PoseCandidate<M>* const> candidates, FeatureAnchor* anchors, float* out,
+                        std::size_t* visited = nullptr) {
+  constexpr int kBatch = learn::kQueryBatch;
+  const int joints = model.num_joints();
+  PoseFeatureEvaluator evals[kBatch];
+  for (std::size_t first = 0; first < candidates.size(); first += kBatch) {
+    const int n = static_cast<int>(std::min<std::size_t>(kBatch, candidates.size() - first));
+    for (int i = 0; i < n; ++i) {
+      FeatureAnchor* a = anchors + static_cast<std::ptrdiff_t>(i) * joints;
+      for (int j = 0; j < joints; ++j) a[j] = candidates[first + static_cast<std::size_t>(i)]->anchor(j);
+      evals[i] = PoseFeatureEvaluator{&view, a};
+    }
+    learn::predict_many(learner, n, evals, out + first, visited);
+  }
+}
+
 struct MetricOptions {
   int perturbations_per_image = 8;  ///< n_m / n_t
   PerturbationOptions perturbation;
@@ -135,17 +156,7 @@ class LearnedMetric {
   /// entries; errors[i] receives candidate i's prediction.
   void predict_batch(const M& model, const DepthView& view, std::span<const PoseCandidate<M>* const> candidates,
                      FeatureAnchor* anchors, float* errors, std::size_t* visited = nullptr) const {
-    const int joints = model.num_joints();
-    PoseFeatureEvaluator evals[kBatch];
-    for (std::size_t first = 0; first < candidates.size(); first += kBatch) {
-      const int n = static_cast<int>(std::min<std::size_t>(kBatch, candidates.size() - first));
-      for (int i = 0; i < n; ++i) {
-        FeatureAnchor* a = anchors + static_cast<std::ptrdiff_t>(i) * joints;
-        for (int j = 0; j < joints; ++j) a[j] = candidates[first + static_cast<std::size_t>(i)]->anchor(j);
-        evals[i] = PoseFeatureEvaluator{&view, a};
-      }
-      learn::predict_many(model_, n, evals, errors + first, visited);
-    }
+    predict_candidates(model_, model, view, candidates, anchors, errors, visited);
   }
 
   /// Trains on `perturbations_per_image` perturbed truths per example and, when given, on the

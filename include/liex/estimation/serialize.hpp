@@ -11,7 +11,10 @@
 //   metric    := string learner kind | learner
 //   options   := EstimatorOptions field by field (write_estimator_options below)
 //   estimator := f64 skeleton scale | string cascade learner kind | string metric learner kind |
-//                options | cascade | metric
+//                options | cascade | metric [| check]
+//   check     := string "head-tail check" | bool in use | f32 E_rev (mm) | string learner kind | learner
+//                (the optional head/tail check R_o; files without one end after the metric, as
+//                before it existed)
 //
 // The learner kind ("forest-regressor", "fern-regressor", …) is checked on load, so a forest cascade
 // is never read as a fern cascade. Loading validates everything a later prediction relies on and
@@ -28,6 +31,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -345,6 +349,34 @@ LearnedMetric<M, Learner> read_metric(ByteReader& r, const M& model) {
   return LearnedMetric<M, Learner>(std::move(learner));
 }
 
+// --- HeadTailCheck ---------------------------------------------------------------------------------
+
+inline constexpr const char* kHeadTailCheckTag = "head-tail check";
+
+template <KinematicModel M, class Learner>
+void write_head_tail_check(ByteWriter& w, const HeadTailCheck<M, Learner>& c, bool in_use) {
+  w.put_string(kHeadTailCheckTag);
+  estimation_io_detail::put_bool(w, in_use);
+  w.put<float>(c.reversed_error_mm());
+  w.put_string(learn::LearnerTraits<Learner>::kind);
+  learn::write_learner(w, c.learner());
+}
+
+/// Reads a check written by write_head_tail_check; `in_use` receives its flag.
+template <KinematicModel M, class Learner>
+HeadTailCheck<M, Learner> read_head_tail_check(ByteReader& r, const M& model, bool& in_use) {
+  const std::string tag = r.get_string("estimator section tag");
+  if (tag != kHeadTailCheckTag) r.fail("unknown estimator section '" + tag + "' after the metric (expected '" + kHeadTailCheckTag + "')");
+  in_use = estimation_io_detail::get_bool(r, "head/tail check in use");
+  const auto reversed_mm = r.get<float>("head/tail check reversed error");
+  if (!(std::isfinite(reversed_mm) && reversed_mm >= 0))
+    r.fail("head/tail check: reversed error " + std::to_string(reversed_mm) + " mm is not finite and >= 0");
+  estimation_io_detail::expect_learner_kind<Learner>(r, "head/tail check");
+  Learner learner = learn::LearnerTraits<Learner>::read(r);
+  estimation_io_detail::check_learner(r, learner, 1, model.num_joints(), "head/tail check");
+  return HeadTailCheck<M, Learner>(std::move(learner), reversed_mm);
+}
+
 // --- PoseEstimator ---------------------------------------------------------------------------------
 
 template <KinematicModel M, class L1, class L2>
@@ -355,6 +387,7 @@ void write_estimator(ByteWriter& w, const PoseEstimator<M, L1, L2>& e) {
   write_estimator_options(w, e.options());
   write_cascade(w, e.cascade());
   write_metric(w, e.metric());
+  if (e.head_tail_check()) write_head_tail_check(w, *e.head_tail_check(), e.options().head_tail_check);
 }
 
 template <KinematicModel M, class L1, class L2>
@@ -370,7 +403,15 @@ PoseEstimator<M, L1, L2> read_estimator(ByteReader& r, const M& model) {
   EstimatorOptions o = read_estimator_options(r);
   auto cascade = read_cascade<M, L1>(r, model);
   auto metric = read_metric<M, L2>(r, model);
-  return PoseEstimator<M, L1, L2>(model, std::move(cascade), std::move(metric), o);
+  std::optional<HeadTailCheck<M, L2>> check;
+  if (r.remaining() > 0) {
+    bool in_use = true;
+    check = read_head_tail_check<M, L2>(r, model, in_use);
+    o.head_tail_check = in_use;
+  }
+  PoseEstimator<M, L1, L2> e(model, std::move(cascade), std::move(metric), o);
+  e.set_head_tail_check(std::move(check));
+  return e;
 }
 
 // --- Whole files -----------------------------------------------------------------------------------

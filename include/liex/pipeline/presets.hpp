@@ -100,6 +100,7 @@ inline void forest(learn::ForestParams& f, int trees, int depth, int features, i
 inline void patch(PipelineConfig& c, float side_mm) {
   c.training.cascade.sampling.half_x = c.training.cascade.sampling.half_y = side_mm / 2;
   c.training.metric.sampling.half_x = c.training.metric.sampling.half_y = side_mm / 2;
+  c.training.head_tail.sampling.half_x = c.training.head_tail.sampling.half_y = side_mm / 2;
 }
 
 }  // namespace preset_detail
@@ -238,7 +239,9 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
 /// train.frames, test.frames, train.augment (sampler poses added per file training pose), and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
 /// with leaf = mean | mode, {cascade,metric}.surface (share of surface-relative tests), rf (0/1:
 /// run the RF baseline), liex (0/1: 0 runs the baselines only), retrain.metric (0/1: with --model, a new
-/// metric for the loaded cascade), render.tail (0/1, mouse: render a tail), rf.{f1,f2}.{trees,depth,features}, cnn (0/1: run the CNN baseline where built)
+/// metric for the loaded cascade), headtail (0/1: train the head/tail check R_o, serial chains), headtail.use
+/// (0/1: let a model's check rank the candidates), headtail.{pairs,shift,turn,joint,surface} and
+/// headtail.{trees,depth,features,thresholds,min_samples,leaf} (its HeadTailCheckOptions and forest), render.tail (0/1, mouse: render a tail), rf.{f1,f2}.{trees,depth,features}, cnn (0/1: run the CNN baseline where built)
 /// and cnn.{epochs,input,width,fc,batch,lr,wd,dropout,scale,threads} (scale: fixed target unit in mm, 0 = crop
 /// width; threads: LibTorch's, 0 = all cores).
 inline void apply_override(PipelineConfig& c, const std::string& assignment) {
@@ -320,6 +323,13 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   else if (key == "rf") c.run_rf = integer() != 0;
   else if (key == "liex") c.run_liex = integer() != 0;
   else if (key == "retrain.metric") c.retrain_metric = integer() != 0;
+  else if (key == "headtail") t.head_tail_check = integer() != 0;
+  else if (key == "headtail.use") c.estimator.head_tail_check = integer() != 0;
+  else if (key == "headtail.pairs") t.head_tail.pairs_per_image = integer();
+  else if (key == "headtail.shift") t.head_tail.perturbation.translation_mm = number();
+  else if (key == "headtail.turn") t.head_tail.perturbation.rotation_rad = number();
+  else if (key == "headtail.joint") t.head_tail.perturbation.joint_rad = number();
+  else if (key == "headtail.surface") t.head_tail.sampling.surface_fraction = static_cast<float>(number());
   else if (key == "render.tail") {
     if (c.species != render::Species::mouse) throw std::invalid_argument("--set render.tail: only the mouse has a tail");
     c.mouse_tail = integer() != 0;
@@ -342,8 +352,10 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
     else if (field == "depth") f.tree.max_depth = integer();
     else if (field == "features") f.tree.candidate_features = integer();
     else throw std::invalid_argument("--set: unknown RF parameter '" + key + "'");
-  } else if (key.starts_with("cascade.") || key.starts_with("metric.")) {
-    learn::ForestParams& f = key.starts_with("cascade.") ? t.cascade_forest : t.metric_forest;
+  } else if (key.starts_with("cascade.") || key.starts_with("metric.") || key.starts_with("headtail.")) {
+    learn::ForestParams& f = key.starts_with("cascade.") ? t.cascade_forest
+                             : key.starts_with("metric.") ? t.metric_forest
+                                                          : t.head_tail_forest;
     const std::string field = key.substr(key.find('.') + 1);
     if (field == "trees") f.trees = integer();
     else if (field == "depth") f.tree.max_depth = integer();

@@ -27,6 +27,15 @@
 
 namespace liex::pipeline {
 
+/// The head/tail check's default forest: 10 trees of depth 20, mean leaves (probabilities).
+inline learn::ForestParams default_head_tail_forest() {
+  learn::ForestParams f;
+  f.trees = 10;
+  f.tree.max_depth = 20;
+  f.tree.leaf_mode = learn::LeafMode::mean;
+  return f;
+}
+
 struct LieXTrainingOptions {
   int initial_poses = 6;  ///< K per training image
   InitialPoseOptions initial;
@@ -37,6 +46,11 @@ struct LieXTrainingOptions {
   int metric_folds = 0;               ///< ≥ 2: cross-fitted cascade outputs for the metric (see above)
   double metric_holdout = 0.2;        ///< fraction of training images held out of the cascade (metric_folds < 2)
   int metric_outputs_per_image = 8;   ///< cascade outputs per held-out image added to the metric's set
+  /// Beyond the paper: also train the head/tail check R_o (serial chains only) on the metric's
+  /// training images and cascade outputs; its forest's leaves hold the mean label.
+  bool head_tail_check = false;
+  HeadTailCheckOptions head_tail;
+  learn::ForestParams head_tail_forest = default_head_tail_forest();
   /// Beyond the paper: calibrate the area scale on the training views (calibrate_area_scale) and
   /// centre every initial pose's scale — training and estimation — on the frame's estimate
   /// (InitialPoseOptions::area_scale; a given initial.area_scale > 0 is kept as it is).
@@ -47,7 +61,7 @@ struct LieXTrainingOptions {
 };
 
 struct TrainingReport {
-  double cascade_seconds = 0, metric_seconds = 0, fold_seconds = 0;
+  double cascade_seconds = 0, metric_seconds = 0, fold_seconds = 0, head_tail_seconds = 0;
   int cascade_images = 0, cascade_instances = 0, metric_samples = 0;
 };
 
@@ -148,10 +162,22 @@ PoseEstimator<M, Learner, Learner> finish_training(const M& model, const Rendere
                  rep.cascade_seconds, rep.cascade_images, rep.cascade_instances,
                  rep.fold_seconds > 0 ? (", cross-fitting " + std::to_string(static_cast<int>(rep.fold_seconds)) + " s").c_str() : "",
                  rep.metric_seconds, rep.metric_samples);
-  if (report) *report = rep;
   EstimatorOptions eo = estimator_options;
   eo.initial = o.initial;
-  return PoseEstimator<M, Learner, Learner>(model, std::move(cascade), std::move(metric), eo);
+  PoseEstimator<M, Learner, Learner> estimator(model, std::move(cascade), std::move(metric), eo);
+  if (o.head_tail_check) {
+    const auto t1 = std::chrono::steady_clock::now();
+    HeadTailCheckOptions ho = o.head_tail;
+    ho.seed = mix_seed(o.seed ^ 0x4EAD7A11ull);
+    ho.quiet = o.quiet;
+    learn::ForestParams hf = o.head_tail_forest;
+    hf.threads = o.threads;
+    estimator.set_head_tail_check(HeadTailCheck<M, Learner>::train(model, train.examples, ho, hf, outputs));
+    rep.head_tail_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    if (!o.quiet) std::fprintf(stderr, "[train] head/tail check %.1f s\n", rep.head_tail_seconds);
+  }
+  if (report) *report = rep;
+  return estimator;
 }
 
 }  // namespace train_detail
