@@ -190,8 +190,12 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     if (const std::string problem = liex::validate_estimator_options(c.estimator); !problem.empty())
       throw std::invalid_argument("estimator options after --set: " + problem);
     if (c.retrain_metric && !loaded) throw std::invalid_argument("--set retrain.metric=1 needs --model (the cascade to keep)");
-    // Lie-X is trained here (whole, or its metric for the loaded cascade).
-    const bool trained_here = c.run_liex && (!loaded || c.retrain_metric);
+    if (c.retrain_head_tail && !loaded)
+      throw std::invalid_argument("--set retrain.headtail=1 needs --model (the cascade and metric to keep)");
+    if (c.retrain_head_tail && c.retrain_metric)
+      throw std::invalid_argument("--set retrain.headtail=1 with retrain.metric=1: retrain.metric with headtail=1 trains both");
+    // Lie-X is trained here (whole, its metric for the loaded cascade, or its head/tail check).
+    const bool trained_here = c.run_liex && (!loaded || c.retrain_metric || c.retrain_head_tail);
     // Training frames: for Lie-X unless loaded, and for the baselines.
     bool need_train = trained_here;
     need_train = need_train || c.run_rf;
@@ -222,6 +226,10 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
     } else if (c.run_liex && c.retrain_metric) {
       auto retrained = lp::retrain_metric(model, train, *estimator, c.training, &trep);
       estimator.emplace(std::move(retrained));
+    } else if (c.run_liex && c.retrain_head_tail) {
+      auto retrained = lp::retrain_head_tail(model, train, *estimator, c.training, &trep);
+      estimator.emplace(std::move(retrained));
+      c.estimator.head_tail_check = true;
     }
 
     // The RF baseline on the same frames.
@@ -308,10 +316,10 @@ int run_species_pipeline(const char* program, liex::render::Species species, con
                   cnn->seconds, cnn->report.epochs, c.cnn.input, static_cast<long long>(cnn->report.parameters),
                   cnn->report.train_loss.back(), cnn->report.validation_loss.empty() ? 0.0 : cnn->report.validation_loss.back());
 #endif
-    if (estimator && loaded && trained_here)
+    if (estimator && loaded && trained_here && !c.retrain_head_tail)  // (retrain.headtail: the line below)
       std::printf("training: metric %.1f s (%d samples) for the cascade of %s\n", trep.metric_seconds, trep.metric_samples,
                   s.model.c_str());
-    else if (estimator && trained_here)
+    else if (estimator && trained_here && !loaded)
       std::printf("training: cascade %.1f s (%d images × K = %d, C = %d), metric %.1f s (%d samples)\n", trep.cascade_seconds,
                   trep.cascade_images, c.training.initial_poses, c.training.cascade.rounds, trep.metric_seconds,
                   trep.metric_samples);

@@ -132,6 +132,32 @@ TEST(PipelineTraining, RetrainMetricReproducesTheTrainedEstimator) {
   EXPECT_THROW(lp::retrain_metric(model, lp::RenderedDataset<Model>{}, trained, c.training), std::invalid_argument);
 }
 
+TEST(PipelineTraining, HeadTailCheckTrainsWithTheEstimatorAndRetrainsIdentically) {
+  auto c = tiny_config();
+  c.training.head_tail_check = true;
+  c.training.head_tail.pairs_per_image = 2;
+  c.training.head_tail_forest.trees = 2;
+  c.training.head_tail_forest.tree.max_depth = 6;
+  c.training.head_tail_forest.tree.candidate_features = 20;
+  const Model model;
+  const auto train = sampled_set(c, 60, 21, 0);
+  lp::TrainingReport rep;
+  const auto trained = lp::train_lie_x(model, train, c.training, c.estimator, &rep);
+  ASSERT_TRUE(trained.head_tail_check());
+  EXPECT_GT(trained.head_tail_check()->reversed_error_mm(), 10.0f);
+  // The check leaves the cascade and the metric as they are without it.
+  auto plain_options = c.training;
+  plain_options.head_tail_check = false;
+  const auto plain = lp::train_lie_x(model, train, plain_options, c.estimator);
+  EXPECT_FALSE(plain.head_tail_check());
+  EXPECT_EQ(liex::encode_cascade(model, plain.cascade()), liex::encode_cascade(model, trained.cascade()));
+  EXPECT_EQ(liex::encode_metric(model, plain.metric()), liex::encode_metric(model, trained.metric()));
+  // Retrained for the plain estimator's cascade and metric, the check is the one training made.
+  const auto again = lp::retrain_head_tail(model, train, plain, c.training);
+  EXPECT_EQ(liex::encode_estimator(again), liex::encode_estimator(trained));
+  EXPECT_THROW(lp::retrain_head_tail(model, lp::RenderedDataset<Model>{}, plain, c.training), std::invalid_argument);
+}
+
 TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   const auto fish = lp::make_config(liex::render::Species::fish, lp::Preset::paper);
   EXPECT_EQ(fish.training.cascade.rounds, 7);
@@ -158,6 +184,31 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   EXPECT_EQ(lp::make_config(liex::render::Species::mouse, lp::Preset::paper).training.metric_outputs_per_image, 24);
   EXPECT_EQ(lp::make_config(liex::render::Species::mouse, lp::Preset::quick).training.metric_outputs_per_image, 4);
   EXPECT_EQ(lp::make_config(liex::render::Species::fish, lp::Preset::standard).training.metric_outputs_per_image, 8);
+  // The head/tail check (session 15): off in every preset (not a consistent gain); when switched on
+  // its patch is the metric's, its tests depth differences only, its forest 10 trees of mean leaves.
+  for (const auto preset : {lp::Preset::quick, lp::Preset::standard, lp::Preset::paper}) {
+    const auto m = lp::make_config(liex::render::Species::mouse, preset);
+    EXPECT_FALSE(m.training.head_tail_check);
+    EXPECT_FLOAT_EQ(m.training.head_tail.sampling.half_x, m.training.metric.sampling.half_x);
+    EXPECT_FLOAT_EQ(m.training.head_tail.sampling.surface_fraction, 0.0f);
+    EXPECT_EQ(m.training.head_tail_forest.trees, 10);
+    EXPECT_EQ(m.training.head_tail_forest.tree.leaf_mode, liex::learn::LeafMode::mean);
+    EXPECT_FALSE(lp::make_config(liex::render::Species::fish, preset).training.head_tail_check);
+    EXPECT_FALSE(lp::make_config(liex::render::Species::hand, preset).training.head_tail_check);
+  }
+  {
+    auto h = lp::make_config(liex::render::Species::mouse, lp::Preset::quick);
+    lp::apply_override(h, "headtail=1");
+    lp::apply_override(h, "headtail.pairs=7");
+    lp::apply_override(h, "headtail.trees=3");
+    lp::apply_override(h, "headtail.use=0");
+    lp::apply_override(h, "retrain.headtail=1");
+    EXPECT_TRUE(h.training.head_tail_check);
+    EXPECT_EQ(h.training.head_tail.pairs_per_image, 7);
+    EXPECT_EQ(h.training.head_tail_forest.trees, 3);
+    EXPECT_FALSE(h.estimator.head_tail_check);
+    EXPECT_TRUE(h.retrain_head_tail);
+  }
   // The fish (every preset) centres its initial scales on the area estimate, ŝ·U[0.95, 1.05]; the
   // mouse and the hand keep the paper's U[0.9, 1.1] around the model's scale.
   for (const auto preset : {lp::Preset::quick, lp::Preset::standard, lp::Preset::paper}) {

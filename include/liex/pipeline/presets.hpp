@@ -81,6 +81,8 @@ struct PipelineConfig {
   /// With a loaded model (--model): train a new learned metric for its cascade on this run's
   /// training set (pipeline::retrain_metric; the data, seed and preset must be the model's own).
   bool retrain_metric = false;
+  /// With a loaded model: train a new head/tail check for its cascade and metric (pipeline::retrain_head_tail).
+  bool retrain_head_tail = false;
   /// Mouse only, beyond the paper: render the mouse with a tail (render::MouseBodyParams::tail), in
   /// training and test frames alike. Off by default.
   bool mouse_tail = false;
@@ -164,6 +166,11 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
       // 6.159 → 6.019, ρ 0.709 → 0.727. A half, in the metric alone, fitted the well-placed bodies
       // better still but doubled the head/tail-reversed picks (13 → 25 of 287 frames; Lie-X 7.181).
       t.cascade.sampling.surface_fraction = t.metric.sampling.surface_fraction = 0.25f;
+      // The head/tail check R_o (estimation/head_tail_check.hpp, `--set headtail=1`) stays off: on
+      // the validation split (session 15, paper structure, train S1 → S2) it cut Lie-X 6.373 → 5.599
+      // mm (reversed picks 21 → 13 of 287; six variants of its options 5.87–6.13), but on the test
+      // set S3 it made Lie-X worse at both structures (standard 6.808 → 7.170, paper 6.820 → 7.098
+      // mm: S3's pitched bodies, rare in S1 and S2, fool it as they fool R_m). Not a consistent gain.
       break;
     }
     case render::Species::fish: {
@@ -239,7 +246,8 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
 /// train.frames, test.frames, train.augment (sampler poses added per file training pose), and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
 /// with leaf = mean | mode, {cascade,metric}.surface (share of surface-relative tests), rf (0/1:
 /// run the RF baseline), liex (0/1: 0 runs the baselines only), retrain.metric (0/1: with --model, a new
-/// metric for the loaded cascade), headtail (0/1: train the head/tail check R_o, serial chains), headtail.use
+/// metric for the loaded cascade), retrain.headtail (0/1: with --model, a new head/tail check for the loaded
+/// cascade and metric), headtail (0/1: train the head/tail check R_o, serial chains), headtail.use
 /// (0/1: let a model's check rank the candidates), headtail.{pairs,shift,turn,joint,surface} and
 /// headtail.{trees,depth,features,thresholds,min_samples,leaf} (its HeadTailCheckOptions and forest), render.tail (0/1, mouse: render a tail), rf.{f1,f2}.{trees,depth,features}, cnn (0/1: run the CNN baseline where built)
 /// and cnn.{epochs,input,width,fc,batch,lr,wd,dropout,scale,threads} (scale: fixed target unit in mm, 0 = crop
@@ -323,6 +331,7 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
   else if (key == "rf") c.run_rf = integer() != 0;
   else if (key == "liex") c.run_liex = integer() != 0;
   else if (key == "retrain.metric") c.retrain_metric = integer() != 0;
+  else if (key == "retrain.headtail") c.retrain_head_tail = integer() != 0;
   else if (key == "headtail") t.head_tail_check = integer() != 0;
   else if (key == "headtail.use") c.estimator.head_tail_check = integer() != 0;
   else if (key == "headtail.pairs") t.head_tail.pairs_per_image = integer();

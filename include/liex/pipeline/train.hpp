@@ -139,6 +139,18 @@ inline void holdout_split(int n, double fraction, std::vector<int>& held_images,
   for (int e = 0; e < n; ++e) (held[static_cast<std::size_t>(e)] ? held_images : cascade_images).push_back(e);
 }
 
+/// The head/tail check of the options, trained on `train` and the cascade's held-out `outputs`.
+template <KinematicModel M, class Learner>
+HeadTailCheck<M, Learner> train_head_tail_check(const M& model, const RenderedDataset<M>& train,
+                                                const std::vector<TrainingInstance<M>>& outputs, const LieXTrainingOptions& o) {
+  HeadTailCheckOptions ho = o.head_tail;
+  ho.seed = mix_seed(o.seed ^ 0x4EAD7A11ull);
+  ho.quiet = o.quiet;
+  learn::ForestParams hf = o.head_tail_forest;
+  hf.threads = o.threads;
+  return HeadTailCheck<M, Learner>::train(model, train.examples, ho, hf, outputs);
+}
+
 /// Trains the metric on perturbed truths plus `outputs` and assembles the estimator.
 /// `metric_only`: the cascade was trained before (retrain_metric), which the summary line says.
 template <KinematicModel M, class Learner>
@@ -167,12 +179,7 @@ PoseEstimator<M, Learner, Learner> finish_training(const M& model, const Rendere
   PoseEstimator<M, Learner, Learner> estimator(model, std::move(cascade), std::move(metric), eo);
   if (o.head_tail_check) {
     const auto t1 = std::chrono::steady_clock::now();
-    HeadTailCheckOptions ho = o.head_tail;
-    ho.seed = mix_seed(o.seed ^ 0x4EAD7A11ull);
-    ho.quiet = o.quiet;
-    learn::ForestParams hf = o.head_tail_forest;
-    hf.threads = o.threads;
-    estimator.set_head_tail_check(HeadTailCheck<M, Learner>::train(model, train.examples, ho, hf, outputs));
+    estimator.set_head_tail_check(train_head_tail_check<M, Learner>(model, train, outputs, o));
     rep.head_tail_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     if (!o.quiet) std::fprintf(stderr, "[train] head/tail check %.1f s\n", rep.head_tail_seconds);
   }
@@ -257,6 +264,35 @@ PoseEstimator<M, Learner, Learner> retrain_metric(const M& model, const Rendered
   cascade_outputs(model, trained.cascade(), train, held_images, o, outputs);
   return finish_training(model, train, trained.cascade(), std::move(outputs), o, trained.options(), rep, t0, report,
                          /*metric_only=*/true);
+}
+
+/// A new head/tail check for the cascade and metric of an estimator trained by train_lie_x
+/// (holdout mode), on the cascade outputs retrain_metric would use; the cascade and the metric are
+/// kept as they are. With the options of the original training the check is the one it trained.
+template <KinematicModel M, class Learner>
+PoseEstimator<M, Learner, Learner> retrain_head_tail(const M& model, const RenderedDataset<M>& train,
+                                                     const PoseEstimator<M, Learner, Learner>& trained,
+                                                     const LieXTrainingOptions& options, TrainingReport* report = nullptr) {
+  using namespace train_detail;
+  if (train.size() == 0) throw std::invalid_argument("retrain_head_tail: empty training set");
+  if (options.metric_folds >= 2)
+    throw std::invalid_argument("retrain_head_tail: metric_folds " + std::to_string(options.metric_folds) +
+                                " (cross-fitting) needs the fold cascades, which a trained estimator does not keep");
+  LieXTrainingOptions o = options;
+  o.initial = trained.options().initial;
+  std::vector<int> held_images, cascade_images;
+  holdout_split(train.size(), o.metric_holdout, held_images, cascade_images);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<TrainingInstance<M>> outputs;
+  cascade_outputs(model, trained.cascade(), train, held_images, o, outputs);
+  auto estimator = trained;
+  estimator.set_head_tail_check(train_head_tail_check<M, Learner>(model, train, outputs, o));
+  TrainingReport rep;
+  rep.cascade_images = static_cast<int>(cascade_images.size());
+  rep.head_tail_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!o.quiet) std::fprintf(stderr, "[train] head/tail check %.1f s for a trained cascade and metric\n", rep.head_tail_seconds);
+  if (report) *report = rep;
+  return estimator;
 }
 
 }  // namespace liex::pipeline
