@@ -112,8 +112,9 @@ void plan_poses(const M& model, const liex::pipeline::PipelineConfig& c, const S
     test = lp::poses_from_files(c.species, model, test_files, so, c.data.test_stride, c.data.test_frames);
     source += ", test: files";
   } else {
-    test = lp::poses_from_sampler(setup, sampled_test, liex::mix_seed(s.seed ^ 0x7E57ull));
-    source += ", test: pose sampler";
+    const std::uint64_t test_seed = c.data.test_seed > 0 ? liex::mix_seed(c.data.test_seed ^ 0x7E57ull) : liex::mix_seed(s.seed ^ 0x7E57ull);
+    test = lp::poses_from_sampler(setup, sampled_test, test_seed);
+    source += c.data.test_seed > 0 ? ", test: pose sampler (test.seed " + std::to_string(c.data.test_seed) + ")" : ", test: pose sampler";
   }
 }
 

@@ -208,6 +208,11 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
     EXPECT_EQ(h.training.head_tail_forest.trees, 3);
     EXPECT_FALSE(h.estimator.head_tail_check);
     EXPECT_TRUE(h.retrain_head_tail);
+    EXPECT_EQ(h.data.test_seed, 0u);
+    lp::apply_override(h, "test.seed=2");
+    EXPECT_EQ(h.data.test_seed, 2u);
+    EXPECT_THROW(lp::apply_override(h, "test.seed=0"), std::invalid_argument);
+    EXPECT_THROW(lp::apply_override(h, "test.seed=1.5"), std::invalid_argument);
   }
   // The fish (every preset) centres its initial scales on the area estimate, ŝ·U[0.95, 1.05]; the
   // mouse and the hand keep the paper's U[0.9, 1.1] around the model's scale.

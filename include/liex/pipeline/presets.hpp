@@ -12,6 +12,7 @@
 // the documented random hand-pose sampler (render/pose_sampler.hpp) for both, with disjoint seeds.
 #pragma once
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -44,6 +45,10 @@ struct DataPlan {
   /// Beyond the paper: poses from the species' pose sampler added to training poses read from
   /// files, per file pose (augmentation: the sampler covers postures a few real tracks may rarely show).
   double train_augment = 0;
+  /// Seed of the sampler's test poses (species without test files, e.g. the hand): the test poses
+  /// of a run with --seed test_seed; 0: the run's own seed. Another seed than the run's gives a
+  /// validation set that shares no pose with that run's test set.
+  std::uint64_t test_seed = 0;
 };
 
 /// The CNN baseline's size and schedule (examples/baselines, docs/cnn-baseline.md). Plain numbers:
@@ -243,7 +248,8 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
 /// (its radius in skeleton sizes, inf = none), C, both_faces (0/1), patch (mm; also cascade.patch, metric.patch), folds, holdout, outputs, perturbations,
 /// perturb.{shift,turn,joint,flip,reverse,scale,power} (the metric's PerturbationOptions: translation_mm, rotation_rad,
 /// joint_rad, uniform_rotation, reversed, scale_log, power), train.stride, test.stride,
-/// train.frames, test.frames, train.augment (sampler poses added per file training pose), and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
+/// train.frames, test.frames, train.augment (sampler poses added per file training pose), test.seed (the sampler's
+/// test poses: another set for validation), and {cascade,metric}.{trees,depth,features,thresholds,min_samples,leaf}
 /// with leaf = mean | mode, {cascade,metric}.surface (share of surface-relative tests), rf (0/1:
 /// run the RF baseline), liex (0/1: 0 runs the baselines only), retrain.metric (0/1: with --model, a new
 /// metric for the loaded cascade), retrain.headtail (0/1: with --model, a new head/tail check for the loaded
@@ -328,6 +334,12 @@ inline void apply_override(PipelineConfig& c, const std::string& assignment) {
       throw std::invalid_argument("--set train.augment: '" + value + "' is not a ratio in [0, 100]");
   }
   else if (key == "test.frames") c.data.test_frames = integer();
+  else if (key == "test.seed") {
+    const double x = number();
+    if (!(x >= 1 && x < 9.0e15 && x == std::floor(x)))
+      throw std::invalid_argument("--set test.seed: '" + value + "' is not a whole number >= 1");
+    c.data.test_seed = static_cast<std::uint64_t>(x);
+  }
   else if (key == "rf") c.run_rf = integer() != 0;
   else if (key == "liex") c.run_liex = integer() != 0;
   else if (key == "retrain.metric") c.retrain_metric = integer() != 0;
