@@ -233,7 +233,9 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
       const auto o = lp::make_config(species, preset);
       EXPECT_FALSE(o.training.scale_from_area);
       EXPECT_FLOAT_EQ(o.training.cascade.sampling.surface_fraction, 0.25f);
-      EXPECT_FLOAT_EQ(o.training.metric.sampling.surface_fraction, 0.25f);
+      // The hand's metric: a half (session 15); the mouse's a quarter (session 14).
+      EXPECT_FLOAT_EQ(o.training.metric.sampling.surface_fraction, species == liex::render::Species::hand ? 0.5f : 0.25f);
+      EXPECT_EQ(o.training.metric_outputs_per_image, preset == lp::Preset::quick ? 4 : 24);
       EXPECT_DOUBLE_EQ(o.training.metric.perturbation.translation_mm, 10.0);
       EXPECT_DOUBLE_EQ(o.training.initial.scale_min, 0.9);
     }

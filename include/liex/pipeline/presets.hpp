@@ -223,6 +223,14 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
       // validation split of its own (the hand's sampled test set is its only held-out set); like the
       // mouse it uses a 100 mm patch and its errors mix gross (turned) and fine (fit) ones.
       t.cascade.sampling.surface_fraction = t.metric.sampling.surface_fraction = 0.25f;
+      // The hand's metric: half its tests surface-relative, and (standard, paper) 24 held-out cascade
+      // outputs per image, as the mouse has. Chosen on a validation set of sampled hands that shares
+      // no pose with the test set (session 15, `--set test.seed=2`, retraining the session 14
+      // standard model's metric): Lie-X 15.431 → 14.230 mm, consensus 13.105 → 12.111, ρ 0.884 →
+      // 0.911 (metric.surface=0.5 alone 14.816 / 12.711; outputs=24 alone 15.374 / 13.060; smaller
+      // perturbations 16.034 / 13.084).
+      t.metric.sampling.surface_fraction = 0.5f;
+      if (!quick) t.metric_outputs_per_image = 24;
       break;
     }
   }
