@@ -238,6 +238,32 @@ PoseEstimator<M, Learner, Learner> train_lie_x(const M& model, const RenderedDat
                          std::chrono::steady_clock::now(), report);
 }
 
+namespace train_detail {
+
+/// What retrain_metric and retrain_head_tail share: the checks, the options with `trained`'s
+/// initial-pose options (`o`), the number of images the cascade was trained on, and the cascade's
+/// outputs on the held-out images (chosen as train_lie_x chose them).
+template <KinematicModel M, class Learner>
+std::vector<TrainingInstance<M>> held_out_outputs(const M& model, const RenderedDataset<M>& train,
+                                                  const PoseEstimator<M, Learner, Learner>& trained,
+                                                  const LieXTrainingOptions& options, const std::string& what,
+                                                  LieXTrainingOptions& o, int& cascade_image_count) {
+  if (train.size() == 0) throw std::invalid_argument(what + ": empty training set");
+  if (options.metric_folds >= 2)
+    throw std::invalid_argument(what + ": metric_folds " + std::to_string(options.metric_folds) +
+                                " (cross-fitting) needs the fold cascades, which a trained estimator does not keep");
+  o = options;
+  o.initial = trained.options().initial;
+  std::vector<int> held_images, cascade_images;
+  holdout_split(train.size(), o.metric_holdout, held_images, cascade_images);
+  cascade_image_count = static_cast<int>(cascade_images.size());
+  std::vector<TrainingInstance<M>> outputs;
+  cascade_outputs(model, trained.cascade(), train, held_images, o, outputs);
+  return outputs;
+}
+
+}  // namespace train_detail
+
 /// A new learned metric for the cascade of an estimator trained by train_lie_x (holdout mode),
 /// e.g. to try metric options without training the cascade again. `train` must be the data set the
 /// cascade was trained on: the held-out images are chosen as train_lie_x chose them, and the
@@ -249,19 +275,10 @@ PoseEstimator<M, Learner, Learner> retrain_metric(const M& model, const Rendered
                                                   const PoseEstimator<M, Learner, Learner>& trained,
                                                   const LieXTrainingOptions& options, TrainingReport* report = nullptr) {
   using namespace train_detail;
-  if (train.size() == 0) throw std::invalid_argument("retrain_metric: empty training set");
-  if (options.metric_folds >= 2)
-    throw std::invalid_argument("retrain_metric: metric_folds " + std::to_string(options.metric_folds) +
-                                " (cross-fitting) needs the fold cascades, which a trained estimator does not keep");
-  LieXTrainingOptions o = options;
-  o.initial = trained.options().initial;
-  std::vector<int> held_images, cascade_images;
-  holdout_split(train.size(), o.metric_holdout, held_images, cascade_images);
   TrainingReport rep;
-  rep.cascade_images = static_cast<int>(cascade_images.size());
+  LieXTrainingOptions o;
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<TrainingInstance<M>> outputs;
-  cascade_outputs(model, trained.cascade(), train, held_images, o, outputs);
+  auto outputs = held_out_outputs(model, train, trained, options, "retrain_metric", o, rep.cascade_images);
   return finish_training(model, train, trained.cascade(), std::move(outputs), o, trained.options(), rep, t0, report,
                          /*metric_only=*/true);
 }
@@ -274,21 +291,12 @@ PoseEstimator<M, Learner, Learner> retrain_head_tail(const M& model, const Rende
                                                      const PoseEstimator<M, Learner, Learner>& trained,
                                                      const LieXTrainingOptions& options, TrainingReport* report = nullptr) {
   using namespace train_detail;
-  if (train.size() == 0) throw std::invalid_argument("retrain_head_tail: empty training set");
-  if (options.metric_folds >= 2)
-    throw std::invalid_argument("retrain_head_tail: metric_folds " + std::to_string(options.metric_folds) +
-                                " (cross-fitting) needs the fold cascades, which a trained estimator does not keep");
-  LieXTrainingOptions o = options;
-  o.initial = trained.options().initial;
-  std::vector<int> held_images, cascade_images;
-  holdout_split(train.size(), o.metric_holdout, held_images, cascade_images);
+  TrainingReport rep;
+  LieXTrainingOptions o;
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<TrainingInstance<M>> outputs;
-  cascade_outputs(model, trained.cascade(), train, held_images, o, outputs);
+  const auto outputs = held_out_outputs(model, train, trained, options, "retrain_head_tail", o, rep.cascade_images);
   auto estimator = trained;
   estimator.set_head_tail_check(train_head_tail_check<M, Learner>(model, train, outputs, o));
-  TrainingReport rep;
-  rep.cascade_images = static_cast<int>(cascade_images.size());
   rep.head_tail_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!o.quiet) std::fprintf(stderr, "[train] head/tail check %.1f s for a trained cascade and metric\n", rep.head_tail_seconds);
   if (report) *report = rep;
