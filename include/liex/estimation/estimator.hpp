@@ -54,7 +54,9 @@ struct EstimateResult {
   JointArray<M, typename M::Vector3> positions;  ///< camera frame, mm
   typename M::Params params;                     ///< the best-scored candidate's (not the averaged pose's)
   Scalar scale = 1;
-  float predicted_error_mm = 0;                  ///< R_m's prediction for the returned pose (consensus: the averaged candidates' mean)
+  /// R_m's prediction for the returned pose (consensus: the averaged candidates' mean); with a head/tail
+  /// check in use, the expected error it makes of it (expected_error_mm).
+  float predicted_error_mm = 0;
   int chosen = -1;
   std::size_t nodes_visited = 0;
 };
