@@ -5,6 +5,11 @@
 // samples. Candidates are evaluated in parallel chunks, but every random number is drawn in a fixed
 // order from the tree's own stream and ties are broken by candidate index, so the tree is identical
 // for any thread count.
+//
+// Within a chunk the candidates are evaluated a block at a time, sample by sample: all of a block's
+// tests read one sample's image one after the other while it is in cache (candidate by candidate,
+// every read would land in another training image). The values, and so the tree, are those of the
+// candidate-by-candidate order.
 #pragma once
 
 #include <algorithm>
@@ -126,16 +131,18 @@ TrainedTree<typename FS::Feature> train_tree(const FS& fs, const Target& target,
   const int nt = std::max(1, p.candidate_thresholds);
   const int max_n = static_cast<int>(indices.size());
   const int chunks = std::max(1, std::min(m, pool.size() * 4));
+  // Candidates per evaluation block: up to 64, fewer for large nodes (≤ 2^20 values per chunk).
+  const int block = std::clamp((1 << 20) / std::max(1, max_n), 1, 64);
 
   // Per-chunk scratch, allocated once per tree.
   struct Scratch {
-    std::vector<float> values;
+    std::vector<float> values;  // block × n: candidate q's value of sample i at [q·n + i]
     std::vector<double> bins;
     std::vector<float> thresholds;
   };
   std::vector<Scratch> scratch(static_cast<std::size_t>(chunks));
   for (auto& s : scratch) {
-    s.values.resize(static_cast<std::size_t>(max_n));
+    s.values.resize(static_cast<std::size_t>(max_n) * static_cast<std::size_t>(block));
     s.bins.resize(static_cast<std::size_t>((nt + 1) * stride));
     s.thresholds.resize(static_cast<std::size_t>(nt));
   }
@@ -187,35 +194,46 @@ TrainedTree<typename FS::Feature> train_tree(const FS& fs, const Target& target,
       Scratch& s = scratch[static_cast<std::size_t>(c)];
       Best best;
       const int c0 = static_cast<int>(c) * per_chunk, c1 = std::min(m, c0 + per_chunk);
-      for (int cand = c0; cand < c1; ++cand) {
-        const Feature& f = features[static_cast<std::size_t>(cand)];
-        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+      for (int b0 = c0; b0 < c1; b0 += block) {
+        const int b1 = std::min(c1, b0 + block);
         for (int i = 0; i < n; ++i) {
-          const float v = static_cast<float>(fs.evaluate(f, indices[static_cast<std::size_t>(job.begin + i)]));
-          s.values[static_cast<std::size_t>(i)] = v;
-          lo = std::min(lo, v);
-          hi = std::max(hi, v);
+          const int smp = indices[static_cast<std::size_t>(job.begin + i)];
+          for (int cand = b0; cand < b1; ++cand)
+            s.values[static_cast<std::size_t>(cand - b0) * static_cast<std::size_t>(n) + static_cast<std::size_t>(i)] =
+                static_cast<float>(fs.evaluate(features[static_cast<std::size_t>(cand)], smp));
         }
-        if (!(hi > lo)) continue;  // constant (or NaN) feature: no split
-        for (int k = 0; k < nt; ++k)
-          s.thresholds[static_cast<std::size_t>(k)] =
-              lo + uniforms[static_cast<std::size_t>(cand) * static_cast<std::size_t>(nt) + static_cast<std::size_t>(k)] * (hi - lo);
-        std::sort(s.thresholds.begin(), s.thresholds.end());
-        // bins[b] collects samples with exactly b thresholds below their value; the left set of
-        // threshold k (φ > t_k) is the union of bins k+1 … nt.
-        std::fill(s.bins.begin(), s.bins.end(), 0.0);
-        for (int i = 0; i < n; ++i) {
-          const float v = s.values[static_cast<std::size_t>(i)];
-          const auto b = std::lower_bound(s.thresholds.begin(), s.thresholds.end(), v) - s.thresholds.begin();
-          target.add(s.bins.data() + b * stride, indices[static_cast<std::size_t>(job.begin + i)]);
-        }
-        // Suffix sums: after this, bins[b] holds the statistics of all samples in bins ≥ b.
-        for (int b = nt - 1; b >= 0; --b)
-          for (int d = 0; d < stride; ++d)
-            s.bins[static_cast<std::size_t>(b * stride + d)] += s.bins[static_cast<std::size_t>((b + 1) * stride + d)];
-        for (int k = 0; k < nt; ++k) {
-          const double g = target.gain(s.bins.data() + (k + 1) * stride, total.data());
-          if (g > best.gain) best = {g, cand, s.thresholds[static_cast<std::size_t>(k)]};
+        for (int cand = b0; cand < b1; ++cand) {
+          const float* values = s.values.data() + static_cast<std::size_t>(cand - b0) * static_cast<std::size_t>(n);
+          float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+          for (int i = 0; i < n; ++i) {
+            lo = std::min(lo, values[i]);
+            hi = std::max(hi, values[i]);
+          }
+          if (!(hi > lo)) continue;  // constant (or NaN) feature: no split
+          for (int k = 0; k < nt; ++k)
+            s.thresholds[static_cast<std::size_t>(k)] =
+                lo + uniforms[static_cast<std::size_t>(cand) * static_cast<std::size_t>(nt) + static_cast<std::size_t>(k)] * (hi - lo);
+          std::sort(s.thresholds.begin(), s.thresholds.end());
+          // bins[b] collects samples with exactly b thresholds below their value; the left set of
+          // threshold k (φ > t_k) is the union of bins k+1 … nt.
+          std::fill(s.bins.begin(), s.bins.end(), 0.0);
+          // A sample's bin is the number of thresholds below its value (std::lower_bound's index,
+          // counted without branches: which side of a threshold a value falls is unpredictable).
+          const float* t = s.thresholds.data();
+          for (int i = 0; i < n; ++i) {
+            const float v = values[i];
+            int b = 0;
+            for (int k = 0; k < nt; ++k) b += static_cast<int>(t[k] < v);
+            target.add(s.bins.data() + b * stride, indices[static_cast<std::size_t>(job.begin + i)]);
+          }
+          // Suffix sums: after this, bins[b] holds the statistics of all samples in bins ≥ b.
+          for (int b = nt - 1; b >= 0; --b)
+            for (int d = 0; d < stride; ++d)
+              s.bins[static_cast<std::size_t>(b * stride + d)] += s.bins[static_cast<std::size_t>((b + 1) * stride + d)];
+          for (int k = 0; k < nt; ++k) {
+            const double g = target.gain(s.bins.data() + (k + 1) * stride, total.data());
+            if (g > best.gain) best = {g, cand, s.thresholds[static_cast<std::size_t>(k)]};
+          }
         }
       }
       chunk_best[static_cast<std::size_t>(c)] = best;
