@@ -1,11 +1,10 @@
 #!/usr/bin/env bash
-# Trains `standard`-preset models with the paper's inference structure (C 7/3/3, cascade trees 3/10/10
-# of depth 24, metric 20 trees of depth 15/15/20) and benchmarks per-frame estimation on them at K_t
-# 40/40/20, on one and two threads (bench/estimation.cpp). The metric draws 4000 candidate features per
-# node for the fish and the mouse (the preset: 800; the paper: 8000); the hand keeps 800, as its metric
-# would otherwise train for about half an hour. The mouse and fish presets add as many pose-sampler
-# poses as real ones (train.augment = 1, since sessions 9 and 11). Long: each species trains for
-# 7–40 minutes on 2 cores.
+# Trains `standard`-preset models and benchmarks per-frame estimation on them at K_t 40/40/20, on one
+# and two threads (bench/estimation.cpp). Since session 16 the standard preset has the paper's
+# inference structure itself (C 7/3/3, cascade trees 3/10/10 of depth 24, metric 20 trees of depth
+# 15/15/20; the metric draws 4000 candidate tests per node for the fish and the mouse, 800 for the
+# hand), so these are the models of the species programs' reference tables. Long: each species
+# trains for 10–30 minutes on 2 cores.
 #
 #   scripts/bench_estimation.sh [BUILD_DIR] [species ...]     (default: build, fish mouse hand)
 # Models, tables and JSON go to out/bench-<species>/; the benchmark's JSON to out/bench-estimation.json.
@@ -19,16 +18,12 @@ species=("$@")
 filter=()
 for s in "${species[@]}"; do
   case $s in
-    fish) sets=(C=7 cascade.trees=3 metric.features=4000) ;;
-    mouse) sets=(C=3 cascade.trees=10 metric.features=4000) ;;
-    hand) sets=(C=3 cascade.trees=10 metric.depth=20) ;;
+    fish | mouse | hand) ;;
     *) echo "bench_estimation: unknown species '$s' (fish, mouse, hand)" >&2; exit 2 ;;
   esac
   model=out/bench-$s/model.liexmodel
   if [[ ! -f $model ]]; then
-    args=()
-    for kv in "${sets[@]}" cascade.depth=24 metric.trees=20 rf=0 cnn=0; do args+=(--set "$kv"); done
-    "$build/examples/liex-$s" --preset standard --seed 1 "${args[@]}" --out "out/bench-$s" --json "out/bench-$s.json"
+    "$build/examples/liex-$s" --preset standard --seed 1 --set rf=0 --set cnn=0 --out "out/bench-$s" --json "out/bench-$s.json"
   fi
   export "LIEX_BENCH_MODEL_${s^^}=$PWD/$model"
   filter+=("Estimate${s^}")

@@ -184,6 +184,21 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   EXPECT_EQ(lp::make_config(liex::render::Species::mouse, lp::Preset::paper).training.metric_outputs_per_image, 24);
   EXPECT_EQ(lp::make_config(liex::render::Species::mouse, lp::Preset::quick).training.metric_outputs_per_image, 4);
   EXPECT_EQ(lp::make_config(liex::render::Species::fish, lp::Preset::standard).training.metric_outputs_per_image, 8);
+  // Standard has the paper's inference structure (session 16): C 7/3/3, cascade trees 3/10/10 of
+  // depth 24, R_m 20 trees of depth 15/15/20, with fewer candidate tests than the paper's 8000.
+  for (const auto species : {liex::render::Species::fish, liex::render::Species::mouse, liex::render::Species::hand}) {
+    const auto standard = lp::make_config(species, lp::Preset::standard);
+    const auto paper = lp::make_config(species, lp::Preset::paper);
+    EXPECT_EQ(standard.training.cascade.rounds, paper.training.cascade.rounds);
+    EXPECT_EQ(standard.training.cascade_forest.trees, paper.training.cascade_forest.trees);
+    EXPECT_EQ(standard.training.cascade_forest.tree.max_depth, 24);
+    EXPECT_EQ(standard.training.cascade_forest.tree.candidate_features, 500);
+    EXPECT_EQ(standard.training.metric_forest.trees, 20);
+    EXPECT_EQ(standard.training.metric_forest.tree.max_depth, paper.training.metric_forest.tree.max_depth);
+    EXPECT_EQ(standard.training.metric_forest.tree.candidate_features,
+              species == liex::render::Species::hand ? 800 : 4000);
+    EXPECT_EQ(standard.estimator.candidates, paper.estimator.candidates);
+  }
   // The head/tail check (session 15): off in every preset (not a consistent gain); when switched on
   // its patch is the metric's, its tests depth differences only, its forest 10 trees of mean leaves.
   for (const auto preset : {lp::Preset::quick, lp::Preset::standard, lp::Preset::paper}) {
@@ -232,8 +247,9 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
     for (const auto species : {liex::render::Species::mouse, liex::render::Species::hand}) {
       const auto o = lp::make_config(species, preset);
       EXPECT_FALSE(o.training.scale_from_area);
-      EXPECT_FLOAT_EQ(o.training.cascade.sampling.surface_fraction, 0.25f);
-      // The hand's metric: a half (session 15); the mouse's a quarter (session 14).
+      // The hand's cascade: a half (session 16); its metric: a half (session 15); the mouse's
+      // cascade and metric: a quarter (session 14).
+      EXPECT_FLOAT_EQ(o.training.cascade.sampling.surface_fraction, species == liex::render::Species::hand ? 0.5f : 0.25f);
       EXPECT_FLOAT_EQ(o.training.metric.sampling.surface_fraction, species == liex::render::Species::hand ? 0.5f : 0.25f);
       EXPECT_EQ(o.training.metric_outputs_per_image, preset == lp::Preset::quick ? 4 : 24);
       EXPECT_DOUBLE_EQ(o.training.metric.perturbation.translation_mm, 10.0);

@@ -126,9 +126,16 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
   t.initial_poses = quick ? 4 : paper ? 10 : 6;
   t.metric.perturbations_per_image = 8;
   t.metric_outputs_per_image = quick ? 4 : 8;
-  forest(cf, quick ? 3 : paper ? 10 : 5, quick ? 12 : paper ? 24 : 20, quick ? 100 : paper ? 8000 : 500, quick ? 8 : 16,
-         quick ? 5 : 5);
-  forest(mf, quick ? 6 : paper ? 20 : 12, quick ? 12 : 15, quick ? 200 : paper ? 8000 : 800, quick ? 8 : 16, 5);
+  // Standard has the paper's inference structure (SPEC §9: cascade trees 10, fish 3, of depth 24;
+  // R_m 20 trees of depth 15, hand 20) with fewer candidate tests per node than the paper's 8000
+  // (cascade 500, R_m 4000, the hand's R_m 800), so the models the speed benchmark runs are the ones
+  // the accuracy tables come from. Until session 16 standard trained 5 cascade trees of depth 20 and
+  // a 12-tree R_m with m = 800. The paper's structure did better on every species' validation split
+  // (Lie-X: mouse S1 → S2 7.267 → 6.373 mm, fish S2 → S3 0.346 → 0.331, hand test.seed 2, with the
+  // hand's cascade share below, 14.013 → 11.852; ρ 0.674 → 0.727, 0.746 → 0.821, 0.914 → 0.918) and,
+  // with session 16's faster tree training, fits the preset's 30 minutes (docs/pipelines.md).
+  forest(cf, quick ? 3 : 10, quick ? 12 : 24, quick ? 100 : paper ? 8000 : 500, quick ? 8 : 16, quick ? 5 : 5);
+  forest(mf, quick ? 6 : 20, quick ? 12 : 15, quick ? 200 : paper ? 8000 : 4000, quick ? 8 : 16, 5);
   // The metric averages its leaves: a leaf often holds both good and turned-round candidates, and
   // the mode of such a bimodal error sample would rank them as if all were good.
   mf.tree.leaf_mode = learn::LeafMode::mean;
@@ -187,7 +194,7 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
       c.view.foreground.far = static_cast<float>(render::setups::fish_tank_bottom_mm - 0.3);
       patch(c, 25.0f);
       t.cascade.rounds = quick ? 3 : 7;
-      if (paper) cf.trees = 3;
+      if (!quick) cf.trees = 3;
       // Beyond the paper: the initial scales are centred on each frame's area estimate
       // (scale_from_area.hpp; about 1 % off on fish views) and drawn from ŝ·U[0.95, 1.05]. Chosen on
       // validation splits before the test set was run (session 12, paper structure, train S2):
@@ -217,12 +224,15 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
       c.data.test_frames = quick ? 60 : paper ? 1000 : 400;
       c.view.foreground.far = static_cast<float>(render::setups::hand_wall_mm - 500.0);
       patch(c, 100.0f);
-      if (paper) mf.tree.max_depth = 20;
+      if (!quick) mf.tree.max_depth = 20;
+      if (!paper && !quick) mf.tree.candidate_features = 800;
       if (!quick) c.estimator.candidates = 20;
-      // The mouse's share of surface-relative tests (session 14), taken for the hand without a
-      // validation split of its own (the hand's sampled test set is its only held-out set); like the
-      // mouse it uses a 100 mm patch and its errors mix gross (turned) and fine (fit) ones.
-      t.cascade.sampling.surface_fraction = t.metric.sampling.surface_fraction = 0.25f;
+      // Half the cascade's candidate tests surface-relative, as the fish has (session 14 had taken
+      // the mouse's quarter without a validation set). Chosen on the validation set of sampled hands
+      // (`--set test.seed=2`, session 16, standard preset as of session 15): w/o metric 22.270 →
+      // 21.503 mm, Lie-X 14.230 → 14.013, best candidate 11.412 → 11.218, ρ 0.911 → 0.914
+      // (consensus 12.111 → 12.219, w/o multiple initial poses 35.996 → 37.284).
+      t.cascade.sampling.surface_fraction = 0.5f;
       // The hand's metric: half its tests surface-relative, and (standard, paper) 24 held-out cascade
       // outputs per image, as the mouse has. Chosen on a validation set of sampled hands that shares
       // no pose with the test set (session 15, `--set test.seed=2`, retraining the session 14
