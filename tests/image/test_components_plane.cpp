@@ -66,8 +66,11 @@ TEST(Components, RunLabellingMatchesAFloodFillOnRandomMasks) {
   // shapes, both connectivities: identical labels (numbered in raster order) and sizes.
   liex::Rng rng(42);
   liex::ComponentWorkspace ws;
-  for (int trial = 0; trial < 60; ++trial) {
-    const int w = 1 + (trial * 13) % 41, h = 1 + (trial * 7) % 19;  // widths 1..41: 8-byte steps and tails
+  for (int trial = 0; trial < 90; ++trial) {
+    // Widths 1..41, then 64, 128, 192 and 80..223: rows of one 64-pixel word or less, whole words, and
+    // several words with a partial last one (runs crossing word boundaries and reaching the row end).
+    const int w = trial < 60 ? 1 + (trial * 13) % 41 : trial < 66 ? 64 * (1 + trial % 3) : 60 + (trial * 67) % 200;
+    const int h = 1 + (trial * 7) % 19;
     const double density = 0.1 + 0.15 * (trial % 6);
     std::vector<std::uint8_t> m(static_cast<std::size_t>(w * h));
     for (auto& x : m) x = liex::uniform01(rng) < density ? 1 : 0;
@@ -105,7 +108,7 @@ TEST(Components, RunLabellingMatchesAFloodFillOnRandomMasks) {
                              std::max(expected_kept.v1, v + 1)};
       if (largest == 0) expected_kept = {0, 0, 0, 0};
       EXPECT_EQ(kept, expected_kept) << "trial " << trial;
-      // Any non-zero byte counts as set (the runs are found eight bytes at a time).
+      // Any non-zero byte counts as set (the runs are found 64 bytes at a time).
       auto wide = m;
       const auto set_value = static_cast<std::uint8_t>(1 + (trial * 37) % 255);
       for (auto& x : wide) x = x ? set_value : std::uint8_t{0};

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -17,6 +18,10 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "liex/image/pixel_box.hpp"
 
@@ -61,25 +66,54 @@ inline void join(std::vector<PixelRun>& runs, std::int32_t a, std::int32_t b) {
 }  // namespace components_detail
 
 namespace components_detail {
-/// The first u in [u, end) with row[u] set (end if none): eight pixels per step while all are
-/// clear (masks are mostly long stretches of background).
-inline int skip_clear(const std::uint8_t* row, int u, int end) {
-  for (std::uint64_t word; u + 8 <= end; u += 8) {
-    std::memcpy(&word, row + u, 8);
-    if (word != 0) break;
+/// Bit i of the result is set iff p[i] != 0, for the 64 bytes at p.
+inline std::uint64_t set_bits_64(const std::uint8_t* p) {
+  std::uint64_t bits = 0;
+#if defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128();
+  for (int k = 0; k < 4; ++k) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * k));
+    const auto clear = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, zero)));
+    bits |= static_cast<std::uint64_t>(~clear & 0xFFFFu) << (16 * k);
   }
-  while (u < end && !row[u]) ++u;
-  return u;
+#else
+  for (int i = 0; i < 64; ++i) bits |= static_cast<std::uint64_t>(p[i] != 0) << i;
+#endif
+  return bits;
 }
-/// The first u in [u, end) with row[u] clear (end if none): eight pixels per step while none is.
-inline int skip_set(const std::uint8_t* row, int u, int end) {
-  constexpr std::uint64_t ones = 0x0101010101010101ull, highs = 0x8080808080808080ull;
-  for (std::uint64_t word; u + 8 <= end; u += 8) {
-    std::memcpy(&word, row + u, 8);
-    if ((word - ones) & ~word & highs) break;  // some byte is zero
+
+/// Calls emit(begin, end) for each run [begin, end) of set (non-zero) bytes of row[u0, u1), left to
+/// right. The row is read as 64-pixel bit words whose run starts and ends are the set bits of
+/// word ^ (word << 1 | carry), visited in order with countr_zero: one step per run boundary instead
+/// of a data-dependent branch per pixel or per byte group, which a speckled mask (a noisy floor just
+/// inside the depth range) mispredicts at random.
+template <class Emit>
+inline void for_each_run(const std::uint8_t* row, int u0, int u1, Emit&& emit) {
+  int begin = -1;  // the open run's first pixel; -1: none open
+  for (int base = u0; base < u1; base += 64) {
+    const int n = std::min(64, u1 - base);
+    std::uint64_t bits = 0;
+    if (n == 64) {
+      bits = set_bits_64(row + base);
+    } else {
+      for (int i = 0; i < n; ++i) bits |= static_cast<std::uint64_t>(row[base + i] != 0) << i;
+    }
+    // Bit i: pixel i differs from pixel i − 1 (a start if set, an end if clear). A run reaching
+    // the end of a full word stays open (its end is found in the next word or at u1); one
+    // reaching u1 inside a partial word ends at bit n.
+    std::uint64_t boundaries = bits ^ ((bits << 1) | (begin >= 0 ? 1u : 0u));
+    while (boundaries) {
+      const int t = std::countr_zero(boundaries);
+      boundaries &= boundaries - 1;
+      if (begin < 0) {
+        begin = base + t;
+      } else {
+        emit(begin, base + t);
+        begin = -1;
+      }
+    }
   }
-  while (u < end && row[u]) ++u;
-  return u;
+  if (begin >= 0) emit(begin, u1);
 }
 
 /// The runs of the set pixels inside `box` (clipped to the image), joined into components:
@@ -102,18 +136,13 @@ inline int label_runs(std::span<const std::uint8_t> mask, int width, int height,
     const std::uint8_t* row = mask.data() + std::size_t(v) * std::size_t(width);
     const std::size_t first = ws.runs.size();
     std::size_t k = prev_first;  // the first run above that may still overlap
-    int u = box.u0;
-    while (u < box.u1) {
-      u = skip_clear(row, u, box.u1);
-      if (u == box.u1) break;
-      const int b = u;
-      u = skip_set(row, u, box.u1);
+    for_each_run(row, box.u0, box.u1, [&](int b, int e) {
       const auto self = static_cast<std::int32_t>(ws.runs.size());
-      ws.runs.push_back({v, b, u, self});
+      ws.runs.push_back({v, b, e, self});
       // Runs above that end before this one starts (less the diagonal) overlap no later run either.
       while (k < prev_last && ws.runs[k].end + d <= b) ++k;
-      for (std::size_t j = k; j < prev_last && ws.runs[j].begin < u + d; ++j) join(ws.runs, self, static_cast<std::int32_t>(j));
-    }
+      for (std::size_t j = k; j < prev_last && ws.runs[j].begin < e + d; ++j) join(ws.runs, self, static_cast<std::int32_t>(j));
+    });
     prev_first = first;
     prev_last = ws.runs.size();
   }
