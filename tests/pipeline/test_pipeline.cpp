@@ -184,6 +184,13 @@ TEST(PipelinePresets, SpeciesParametersAndOverrides) {
   EXPECT_EQ(lp::make_config(liex::render::Species::mouse, lp::Preset::paper).training.metric_outputs_per_image, 24);
   EXPECT_EQ(lp::make_config(liex::render::Species::mouse, lp::Preset::quick).training.metric_outputs_per_image, 4);
   EXPECT_EQ(lp::make_config(liex::render::Species::fish, lp::Preset::standard).training.metric_outputs_per_image, 8);
+  // K initial poses per training image: the paper's 10, in standard too except the hand's (session 17).
+  EXPECT_EQ(lp::make_config(liex::render::Species::mouse, lp::Preset::standard).training.initial_poses, 10);
+  EXPECT_EQ(lp::make_config(liex::render::Species::mouse, lp::Preset::quick).training.initial_poses, 4);
+  EXPECT_EQ(lp::make_config(liex::render::Species::fish, lp::Preset::standard).training.initial_poses, 10);
+  EXPECT_EQ(lp::make_config(liex::render::Species::hand, lp::Preset::standard).training.initial_poses, 6);
+  for (const auto species : {liex::render::Species::fish, liex::render::Species::mouse, liex::render::Species::hand})
+    EXPECT_EQ(lp::make_config(species, lp::Preset::paper).training.initial_poses, 10);
   // Standard has the paper's inference structure (session 16): C 7/3/3, cascade trees 3/10/10 of
   // depth 24, R_m 20 trees of depth 15/15/20, with fewer candidate tests than the paper's 8000.
   for (const auto species : {liex::render::Species::fish, liex::render::Species::mouse, liex::render::Species::hand}) {

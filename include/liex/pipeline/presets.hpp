@@ -123,7 +123,14 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
   auto& cf = t.cascade_forest;
   auto& mf = t.metric_forest;
   // Shared by the species; overridden below where they differ.
-  t.initial_poses = quick ? 4 : paper ? 10 : 6;
+  // K initial poses per training image: the paper's 10 in standard too, except the hand (6: its
+  // cascade at K = 10 would not fit the preset's 30 minutes). Until session 17 standard had K = 6.
+  // K = 10 was chosen on the validation splits (session 17, the session 16 preset otherwise):
+  // mouse S1 → S2: w/o multi-init 14.159 → 12.933 mm, w/o metric 10.426 → 9.643, Lie-X 6.373 →
+  // 5.904, consensus 6.019 → 5.684, best candidate 3.428 → 3.292, ρ 0.727 → 0.707 (every training
+  // frame at K = 6, train.stride=1, gave Lie-X 6.167 at 1.6 × the time); fish S2 → S3: 1.445 →
+  // 1.354, 0.881 → 0.676, Lie-X 0.331 → 0.317, consensus 0.232 → 0.255, 0.224 → 0.218, ρ 0.821 → 0.805.
+  t.initial_poses = quick ? 4 : species == render::Species::hand && !paper ? 6 : 10;
   t.metric.perturbations_per_image = 8;
   t.metric_outputs_per_image = quick ? 4 : 8;
   // Standard has the paper's inference structure (SPEC §9: cascade trees 10, fish 3, of depth 24;
