@@ -44,7 +44,7 @@ const FishEstimator& tiny_fish_estimator() {
       f->tree.candidate_thresholds = 6;
     }
     t.metric.perturbations_per_image = 4;
-    // The paper's wide perturbations: the fish preset's small ones (docs/pipelines.md session 14)
+    // The paper's wide perturbations: the fish preset's small ones (docs/pipeline-results.md session 14)
     // assume candidates within about a millimetre of the truth, which this one-round cascade of
     // two depth-8 trees does not give (mean error below: 12.54 mm with them, 11.76 mm with these).
     t.metric.perturbation = PerturbationOptions{};

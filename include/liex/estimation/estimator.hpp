@@ -38,7 +38,7 @@ struct EstimatorOptions {
   /// scale); each votes with 1 / its predicted error, and the heaviest neighbourhood is averaged
   /// (PoseEstimator::consensus_members). This keeps the wrong-way-round candidates the metric ranks
   /// high out of the mean. +∞: no vote (the whole share). 1 was chosen on validation splits that do
-  /// not touch the test sets (docs/pipelines.md, session 10).
+  /// not touch the test sets (docs/pipeline-results.md, session 10).
   double consensus_radius = 1.0;
   /// Whether a head/tail check the estimator holds (set_head_tail_check) turns the metric's
   /// predictions into expected errors (expected_error_mm); false: the metric alone, as in the paper.

@@ -5,7 +5,7 @@
 // Why: on a straight, level body the two ends of the silhouette differ only in their taper, so the
 // cascade often ends a candidate the wrong way round on a body it otherwise fits, and the learned
 // metric R_m, which regresses the average joint error over every kind of candidate, misranks such
-// candidates (the mouse's largest errors, docs/pipelines.md). This forest spends all of its
+// candidates (the mouse's largest errors, docs/pipeline-results.md). This forest spends all of its
 // capacity on that one question. Its training set pairs, for every training image, perturbed
 // truths (label 0) with the same perturbations of the reversed truth (reversed_pose, label 1), plus
 // the cascade's held-out outputs labelled by whether they lie nearer the reversed truth than the
