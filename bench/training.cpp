@@ -1,8 +1,9 @@
 // Forest training on pose-indexed depth features: a learned metric R_m with the mouse standard
 // preset's data options (8 perturbed truths per image) and fixed forest parameters (2 trees of
 // depth 15, m = 800 candidate tests per node: the standard preset's R_m until session 16, so the
-// numbers in docs/pipeline-results.md stay comparable) on rendered sampled mice, on 1 and 2 threads. Training dominates the species pipelines' run time (the
-// cascade's forests are trained by the same train_tree), so this is where its speed is measured.
+// numbers in docs/pipeline-results.md stay comparable) on rendered sampled mice, on 1 and 2
+// threads. Training dominates the species pipelines' run time (the cascade's forests are trained by
+// the same train_tree), so this is where its speed is measured.
 //
 // Counters: samples (training candidates), m, and model_hash = an FNV-1a hash (32 bits) of the
 // trained forest's bytes: it must be the same for every thread count and stays the same across

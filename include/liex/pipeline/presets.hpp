@@ -141,7 +141,7 @@ inline PipelineConfig make_config(render::Species species, Preset preset) {
   // (Lie-X: mouse S1 → S2 7.267 → 6.373 mm, fish S2 → S3 0.346 → 0.331, hand test.seed 2, with the
   // hand's cascade share below, 14.013 → 11.852; ρ 0.674 → 0.727, 0.746 → 0.821, 0.914 → 0.918) and,
   // with session 16's faster tree training, fits the preset's 30 minutes (docs/pipeline-results.md).
-  forest(cf, quick ? 3 : 10, quick ? 12 : 24, quick ? 100 : paper ? 8000 : 500, quick ? 8 : 16, quick ? 5 : 5);
+  forest(cf, quick ? 3 : 10, quick ? 12 : 24, quick ? 100 : paper ? 8000 : 500, quick ? 8 : 16, 5);
   forest(mf, quick ? 6 : 20, quick ? 12 : 15, quick ? 200 : paper ? 8000 : 4000, quick ? 8 : 16, 5);
   // The metric averages its leaves: a leaf often holds both good and turned-round candidates, and
   // the mode of such a bimodal error sample would rank them as if all were good.
