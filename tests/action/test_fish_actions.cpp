@@ -15,6 +15,7 @@
 #include "liex/action/experiment.hpp"
 #include "liex/action/feature_set.hpp"
 #include "liex/action/fish_actions.hpp"
+#include "liex/action/fish_tank.hpp"
 #include "liex/kinematics/forward_kinematics.hpp"
 
 using namespace liex;
@@ -163,6 +164,79 @@ TEST(FishActions, ClassesFollowTheirDefinitions) {
   EXPECT_LT(mean(travel[FishAction::freeze]), 0.1);
   EXPECT_LT(mean(travel[FishAction::thrash]), 0.3 * mean(travel[FishAction::scoot]));
   EXPECT_GT(mean(travel[FishAction::scoot]), 1.0);
+}
+
+TEST(FishActions, EverySequenceStaysInTheTank) {
+  // The camera sees only the field of view and the water column; no joint of any frame leaves it.
+  const FishActionSet& set = full_set();
+  const FishTank tank;
+  double lowest = 0.0, highest = -1e9, widest = 0.0;
+  for (std::size_t i = 0; i < set.truth.size(); ++i) {
+    const TankOverflow ov = tank_overflow(set.truth[i], tank);
+    EXPECT_EQ(ov.frames_outside, 0) << set.samples[i].id << ": " << ov.max_mm << " mm outside";
+    for (int k = 0; k < set.truth[i].size(); ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      for (const auto& p : joint_positions(FishSkeleton().with_scale(set.truth[i].scales[kk]), set.truth[i].params[kk])) {
+        lowest = std::min(lowest, p.z());
+        highest = std::max(highest, p.z());
+        widest = std::max(widest, p.head<2>().cwiseAbs().maxCoeff());
+      }
+    }
+  }
+  // The placement spreads the fish over the tank rather than crowding its centre.
+  EXPECT_LT(lowest, tank.z_low() + 5.0);
+  EXPECT_GT(highest, tank.z_high() - 5.0);
+  EXPECT_GT(widest, tank.half_width - 5.0);
+}
+
+TEST(FishTank, PitchIsScaledOnlyWhereTheWaterColumnIsTooShallow) {
+  const FishIndividual fish = fish_individuals()[0];
+  const FishTank tank;
+  Rng rng = make_stream(3, 0);
+  FishTank shallow = tank;
+  shallow.surface_z = tank.bottom_z + 20.0;  // a 14 mm column: too shallow for a dive
+  FishControls dive = fish_action_controls(FishAction::dive, fish, 60, rng);
+  const std::vector<double> before = dive.pitch;
+  const double kept = fit_pitch_to_tank(dive, fish.scale, shallow);
+  EXPECT_GT(kept, 0.0);
+  EXPECT_LT(kept, 1.0);
+  for (std::size_t k = 0; k < before.size(); ++k) EXPECT_DOUBLE_EQ(dive.pitch[k], kept * before[k]);
+  const FishState s = place_in_tank(dive, fish.scale, shallow, rng);
+  const TankOverflow ov = tank_overflow(integrate_fish_motion(dive, s, fish.scale), shallow);
+  EXPECT_LE(ov.max_mm, 1e-3);  // fits up to the bisection's resolution
+  // Still a dive: the head ends lower than it starts.
+  const auto t = integrate_fish_motion(dive, s, fish.scale);
+  EXPECT_LT(head(t, t.size() - 1).z(), head(t, 0).z() - 5.0);
+  // From a given depth: a dive started just above the bottom cannot go down far.
+  FishControls d2 = fish_action_controls(FishAction::dive, fish, 60, rng);
+  EXPECT_LT(fit_pitch_to_tank(d2, fish.scale, tank, tank.z_low() + 2.0), 0.5);
+  // A level motion that fits is left bit for bit as it is.
+  FishControls scoot = fish_action_controls(FishAction::scoot, fish, 30, rng);
+  const FishControls copy = scoot;
+  EXPECT_EQ(fit_pitch_to_tank(scoot, fish.scale, tank), 1.0);
+  EXPECT_TRUE(scoot.pitch == copy.pitch);
+}
+
+TEST(FishTank, PlacementKeepsMotionsInsideAndReportsWhatCannotFit) {
+  const FishIndividual fish = fish_individuals()[0];
+  FishTank tank;
+  Rng rng = make_stream(4, 0);
+  const FishControls turn = fish_action_controls(FishAction::r_turn, fish, 60, rng);
+  for (int i = 0; i < 20; ++i)
+    EXPECT_EQ(tank_overflow(integrate_fish_motion(turn, place_in_tank(turn, fish.scale, tank, rng), fish.scale), tank).frames_outside, 0);
+  // A straight swim longer than the tank's diagonal cannot fit: the least overflow, centred.
+  FishControls far = fish_action_controls(FishAction::scoot, fish, 80, rng);
+  for (auto& a : far.advance) a = 3.0;  // 240 mm
+  const auto t = integrate_fish_motion(far, place_in_tank(far, fish.scale, tank, rng), fish.scale);
+  const TankOverflow ov = tank_overflow(t, tank);
+  EXPECT_GT(ov.frames_outside, 0);
+  EXPECT_LT(ov.max_mm, 0.5 * (240.0 + 30.0 - 2.0 * tank.half_width));  // better than along an axis
+  const Eigen::Vector3d mid = 0.5 * (head(t, 0) + head(t, t.size() - 1));
+  EXPECT_LT(mid.head<2>().norm(), 15.0);
+  // A motion placed in a tank that is just too small still gets a finite start state.
+  tank.half_width = 5.0;
+  const FishState s = place_in_tank(turn, fish.scale, tank, rng);
+  EXPECT_TRUE(s.position.allFinite());
 }
 
 TEST(FishActions, TrackingNoiseIsOfTheEstimatorsOrder) {

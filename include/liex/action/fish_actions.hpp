@@ -9,6 +9,9 @@
 //
 // Each class's generative model is written from its definition (docs/actions.md §10 lists the
 // ranges); neighbouring turn classes overlap in turn angle and bend amplitude as real ones do.
+// Every sequence stays in the tank (fish_tank.hpp: the field of view and the water column): its
+// pitch is scaled down where its vertical travel would not fit, and it is placed (heading,
+// position) uniformly among the placements that keep every joint inside.
 // Every sequence draws from its own random stream make_stream(seed, index), so the set is the same
 // for any thread count and any subset is reproducible on its own. Ground-truth tracks are kept next
 // to the noisy ones: the full-pipeline mode (render each frame, estimate with a trained fish model)
@@ -29,6 +32,7 @@
 
 #include "liex/action/feature_set.hpp"
 #include "liex/action/fish_motion.hpp"
+#include "liex/action/fish_tank.hpp"
 #include "liex/action/pose_track.hpp"
 #include "liex/util/random.hpp"
 #include "liex/util/thread_pool.hpp"
@@ -299,8 +303,9 @@ inline FishControls fish_action_controls(FishAction action, const FishIndividual
   return c;
 }
 
-/// A random place in the tank (camera coordinates, mm: x, y across the 120 mm field of view, the
-/// water 400–430 mm below the top-view camera) and heading.
+/// A random place in the tank (camera coordinates, mm: x, y across the central 120 mm of the field
+/// of view, the water 400–430 mm below the top-view camera) and heading. The long recordings
+/// (fish_recording.hpp) start here; the action sequences are placed with place_in_tank instead.
 inline FishState random_tank_state(Rng& rng) {
   FishState s;
   s.position = Eigen::Vector3d(uniform(rng, -60.0, 60.0), uniform(rng, -60.0, 60.0), uniform(rng, -430.0, -400.0));
@@ -316,6 +321,7 @@ struct FishActionOptions {
   bool pin_extremes = true;    ///< the first C-turn has 7 frames and the first surface max_frames
   bool noisy = true;           ///< false: the ground-truth poses themselves
   FishTrackingNoise noise;
+  FishTank tank;               ///< every joint of every frame stays in it (fish_tank.hpp)
   int threads = 0;
   /// The full-pipeline hook: when set, each test and training track is `estimate(truth, seed)`
   /// (e.g. render every frame and run the fish estimator / tracker) instead of truth + noise.
@@ -387,8 +393,9 @@ inline FishActionSet generate_fish_actions(const FishActionOptions& o = {}) {
     Rng rng = make_stream(o.seed, k);
     const Job& job = jobs[k];
     const FishIndividual& fish = fishes[static_cast<std::size_t>(job.fish)];
-    const FishControls c = fish_action_controls(job.action, fish, job.frames, rng);
-    set.truth[k] = integrate_fish_motion(c, random_tank_state(rng), fish.scale);
+    FishControls c = fish_action_controls(job.action, fish, job.frames, rng);
+    fit_pitch_to_tank(c, fish.scale, o.tank);
+    set.truth[k] = integrate_fish_motion(c, place_in_tank(c, fish.scale, o.tank, rng), fish.scale);
     if (o.estimate) {
       set.tracks[k] = o.estimate(set.truth[k], set.estimate_seeds[k]);
     } else {

@@ -58,6 +58,9 @@
 
 namespace liex {
 
+static_assert(FishTank{}.bottom_z == -render::setups::fish_tank_bottom_mm,
+              "the action generator's tank bottom must be the rendered one");
+
 enum class FishPipelineMode {
   estimate,  ///< every frame estimated from scratch (K_t candidates, learned metric)
   track,     ///< the Lie-X tracker (Algorithm 3) over the sequence, re-initialising when lost
