@@ -23,7 +23,6 @@ namespace {
 struct TrackSettings {
   liex_cli::SpeciesSettings base;
   std::string species = "mouse";
-  std::string model;
   int frames = 0;  ///< first N frames of the test file (0 = all)
   int particles = 200;
   int smooth_half_window = 3;
@@ -71,7 +70,7 @@ int run(const M& model, liex::render::Species species, const TrackSettings& st) 
     std::fprintf(stderr, "note: %d test frames without an object are left out of the track\n", test.skipped);
 
   auto estimator = [&] {
-    if (!st.model.empty()) return liex::load_estimator<M, Forest, Forest>(st.model, model);
+    if (!s.model.empty()) return liex::load_estimator<M, Forest, Forest>(s.model, model);
     dopt.seed = liex::mix_seed(s.seed ^ 0xD47Aull);
     dopt.name = name + " train";
     const auto train = lp::render_dataset(model, setup, train_poses, c.view, dopt);
@@ -158,8 +157,9 @@ int run(const M& model, liex::render::Species species, const TrackSettings& st) 
                     {"proposal_share", to.proposal_share},
                     {"proposal_candidates", to.proposal_candidates},
                     {"lost_frames", to.lost_frames},
-                    {"init_from_candidates", to.init_from_candidates}};
-  doc["model"] = st.model.empty() ? "trained (preset " + s.preset + ")" : st.model;
+                    {"init_from_candidates", to.init_from_candidates},
+                    {"head_tail_check", to.head_tail_check}};
+  doc["model"] = s.model.empty() ? "trained (preset " + s.preset + ")" : s.model;
   if (!s.out.empty()) {
     const std::filesystem::path out = s.out;
     std::filesystem::create_directories(out);
@@ -195,7 +195,7 @@ int main(int argc, char** argv) {
   st.base.preset = "standard";
   liex_cli::add_species_options(app, st.base);
   app.add_option("--species", st.species, "mouse (default), fish or hand")->check(CLI::IsMember({"mouse", "fish", "hand"}));
-  app.add_option("--model", st.model, "a saved estimator (liex-mouse --out DIR writes DIR/model.liexmodel); default: train with --preset");
+  // --model (a saved estimator; default: train with --preset) comes with the species options.
   app.add_option("--frames", st.frames, "track only the first N frames of the test file (0 = all)");
   app.add_option("--particles", st.particles, "K_r");
   app.add_option("--smooth", st.smooth_half_window, "Savitzky–Golay half window of the smoothed track (0 = off)");
@@ -219,6 +219,8 @@ int main(int argc, char** argv) {
                  "share of particles proposed around the current frame's full-estimate candidates (0 = the paper's Brownian proposal only)");
   app.add_option("--proposal-candidates", to.proposal_candidates, "K_t of the per-frame full estimates behind the proposals (default 20; at most the model's K_t, 0 = the model's)");
   app.add_option("--lost-frames", to.lost_frames, "consecutive lost frames (or failed checks) before re-initialising");
+  app.add_flag("--head-tail-check", to.head_tail_check,
+               "weight the particles with the model's head/tail check R_o as well (models trained with --set headtail=1)");
   bool single_init = false;
   app.add_flag("--init-from-estimate", single_init,
                "start all particles around the chosen estimate (default: spread over the K_t candidates)");

@@ -241,6 +241,18 @@ if(LIEX_BUILD_EXAMPLES)
             --set retrain.metric=1 --set perturb.shift=6 --out ${species_dir}/mouse_retrained)
   set_tests_properties(cli.species.mouse_retrained_metric PROPERTIES FIXTURES_REQUIRED species_mouse ENVIRONMENT LIEX_DATA_DIR=${LIEX_DATA_DIR}
     PASS_REGULAR_EXPRESSION "training: metric [0-9.]+ s \\([0-9]+ samples\\) for the cascade of [^\n]*model.liexmodel.*Lie-X +[0-9.]+.*wrote [^\n]*mouse_retrained \\(model.liexmodel")
+  # liex-track with the saved quick model on the first frames of the real mouse test track (the
+  # README demo's tracking step).
+  if(EXISTS ${LIEX_DATA_DIR}/bii/mouse/S3.txt)
+    add_test(NAME cli.track.mouse_saved_model
+      COMMAND liex-track --model ${species_dir}/mouse/model.liexmodel --frames 30 --quiet --threads 2
+              --json ${species_dir}/track.json)
+    set_tests_properties(cli.track.mouse_saved_model PROPERTIES FIXTURES_REQUIRED species_mouse ENVIRONMENT LIEX_DATA_DIR=${LIEX_DATA_DIR}
+      PASS_REGULAR_EXPRESSION "mouse: 30 frames of S3.txt.*per-frame estimation \\(K_t = [0-9]+\\) +[0-9.]+ mm.*Lie-X tracking \\(K_r = 200\\) +[0-9.]+ mm")
+    add_test(NAME cli.track.rejects_missing_model COMMAND liex-track --model /nonexistent/model.liexmodel --frames 5 --quiet)
+    set_tests_properties(cli.track.rejects_missing_model PROPERTIES ENVIRONMENT LIEX_DATA_DIR=${LIEX_DATA_DIR}
+      PASS_REGULAR_EXPRESSION "liex-track: error: model file '/nonexistent/model.liexmodel': file not found")
+  endif()
   add_test(NAME cli.species.rejects_retrain_without_model COMMAND liex-mouse --preset quick --quiet --set retrain.metric=1)
   set_tests_properties(cli.species.rejects_retrain_without_model PROPERTIES WILL_FAIL ON)
   add_test(NAME cli.species.rejects_missing_model COMMAND liex-mouse --preset quick --quiet --model /nonexistent/model.liexmodel)

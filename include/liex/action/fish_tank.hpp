@@ -39,6 +39,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include <Eigen/Core>
@@ -139,7 +140,6 @@ inline double fit_pitch_to_tank(FishControls& c, double scale, const FishTank& t
 
 /// A start state for `c` that keeps the whole motion in the tank (see the header comment).
 inline FishState place_in_tank(const FishControls& c, double scale, const FishTank& tank, Rng& rng) {
-  constexpr double pi = 3.14159265358979323846;
   const auto joints = fish_tank_detail::track_joints(integrate_fish_motion(c, FishState{}, scale));
   double zlo = std::numeric_limits<double>::infinity(), zhi = -zlo;
   for (const auto& p : joints) zlo = std::min(zlo, p.z()), zhi = std::max(zhi, p.z());
@@ -150,7 +150,7 @@ inline FishState place_in_tank(const FishControls& c, double scale, const FishTa
   Eigen::Vector2d best_centre = Eigen::Vector2d::Zero();
   const double w = tank.half_width;
   for (int t = 0; t < std::max(1, tank.placement_tries); ++t) {
-    const double psi = uniform(rng, -pi, pi);
+    const double psi = uniform(rng, -std::numbers::pi, std::numbers::pi);
     const double cs = std::cos(psi), sn = std::sin(psi);
     Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (const auto& p : joints) {

@@ -90,6 +90,11 @@ struct TrackerOptions {
   /// the best one (the dominant hypothesis); 0: of all particles (the paper's weighted average).
   double mode_radius_mm = 0.0;
   JointStart joint_start = JointStart::home;
+  /// Beyond the paper: when the estimator holds a head/tail check R_o (and uses it), the particles'
+  /// m is R_m's prediction raised by R_o's P(reversed) exactly as in estimation (head_tail_check.hpp),
+  /// so a particle on a body seen the wrong way round weighs as little as such a candidate ranks.
+  /// Off: on the mouse validation track it did not help (docs/tracking.md, session 18).
+  bool head_tail_check = false;
   std::size_t block_size = 16;       ///< particles per random stream (part of the stream layout)
 };
 
@@ -176,6 +181,8 @@ class LieXTracker {
     PoseParticleTransition<M, CascadeLearner, MetricLearner> transition{
         &model_, &estimator_->cascade(), &estimator_->metric(), &view, &motion_,
         options_.scale_sigma, options_.cascade_base, options_.joint_start};
+    if (options_.head_tail_check && estimator_->options().head_tail_check && estimator_->head_tail_check())
+      transition.check = &*estimator_->head_tail_check();
     if (propose) {
       transition.proposals = std::span<const PoseCandidate<M>>(check_ws_.candidates);
       transition.proposal_cdf = std::span<const double>(proposal_cdf_);

@@ -8,7 +8,8 @@
 //     pose estimation"). By default the non-base joints restart from the home pose, exactly as the
 //     cascade sees them in estimation after its base stages (JointStart::home); JointStart::particle
 //     keeps the particle's previous joint angles as the cascade's start. Last, the learned metric
-//     R_m scores the propagated pose: m = predicted mean joint error (mm), stored in the particle.
+//     R_m scores the propagated pose: m = predicted mean joint error (mm), stored in the particle
+//     (with a head/tail check R_o, as in estimation, its expected error given P(reversed)).
 //   * MetricLikelihood — (3) measure: log π = −m²/(2σ²) (Eq. pi_evaluate; the shared factor
 //     1/(√(2π)σ) is dropped, the filter normalises, Eq. pi_normalize).
 //   * PoseParticleEstimator — (4) estimate, Eq. tracking_finalPose done on the group: the weighted
@@ -30,6 +31,7 @@
 #include <span>
 #include <vector>
 
+#include "liex/estimation/head_tail_check.hpp"
 #include "liex/estimation/metric.hpp"
 #include "liex/lie/brownian.hpp"
 #include "liex/lie/mean.hpp"
@@ -108,6 +110,9 @@ struct PoseParticleTransition {
   std::span<const PoseCandidate<M>> proposals{};
   std::span<const double> proposal_cdf{};
   double proposal_share = 0.0;
+  /// Optional head/tail check R_o (liex, beyond the paper): m becomes the expected error
+  /// m + p·max(0, E_rev − m) of estimation (expected_error_mm), p = R_o's P(reversed).
+  const HeadTailCheck<M, MetricLearner>* check = nullptr;
 
   /// Particles propagated together by propagate_block (their tree walks overlap).
   static constexpr int kBatch = learn::kQueryBatch;
@@ -157,7 +162,13 @@ struct PoseParticleTransition {
       const std::size_t n = std::min<std::size_t>(kBatch, out.size() - first);
       for (std::size_t i = 0; i < n; ++i) scored[i] = poses[i] = &out[first + i]->pose;
       cascade->apply_batch(*model, *view, std::span<PoseCandidate<M>* const>(poses, n), cascade_base);
-      metric->predict_batch(*model, *view, std::span<const PoseCandidate<M>* const>(scored, n), anchors.data(), errors);
+      const std::span<const PoseCandidate<M>* const> batch(scored, n);
+      metric->predict_batch(*model, *view, batch, anchors.data(), errors);
+      if (check) {
+        float reversed[kBatch];
+        check->predict_batch(*model, *view, batch, anchors.data(), reversed);
+        for (std::size_t i = 0; i < n; ++i) errors[i] = expected_error_mm(errors[i], reversed[i], check->reversed_error_mm());
+      }
       for (std::size_t i = 0; i < n; ++i) out[first + i]->error_mm = errors[i];
     }
   }
