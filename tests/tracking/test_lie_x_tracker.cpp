@@ -111,6 +111,51 @@ TEST(LieXTracker, TrackingBeatsPerFrameEstimation) {
   EXPECT_EQ(tracked.initialised.front(), 0);
 }
 
+TEST(LieXTracker, HeadTailCheckEntersTheParticleWeightsOnlyWhenAsked) {
+  // The fixture's estimator plus a small head/tail check R_o trained on its own rendered frames.
+  liex_test::TrackEstimator checked = fixture().estimator;
+  const TrackModel model;
+  const auto train = liex_test::render_set(model, liex::render::Species::mouse, 60, 61, liex_test::mouse_track_view());
+  liex::HeadTailCheckOptions ho;
+  ho.pairs_per_image = 2;
+  liex::learn::ForestParams fp;
+  fp.trees = 4;
+  fp.tree.max_depth = 10;
+  fp.tree.candidate_features = 60;
+  fp.tree.candidate_thresholds = 8;
+  fp.tree.leaf_mode = liex::learn::LeafMode::mean;
+  fp.seed = 62;
+  checked.set_head_tail_check(liex::HeadTailCheck<TrackModel, TrackForest>::train(model, train.examples, ho, fp));
+  auto track = [&](const liex_test::TrackEstimator& est, bool use_check, int threads) {
+    TrackerOptions o;
+    o.seed = 4;
+    o.threads = threads;
+    o.head_tail_check = use_check;
+    Tracker tracker(est, o);
+    TrackRun r;
+    const auto& seq = fixture().walk;
+    for (std::size_t f = 0; f < seq.depth.size(); ++f) {
+      const auto& out = tracker.track(seq.depth[f], seq.camera);
+      r.positions.push_back(out.positions);
+      r.predicted.push_back(out.best_error_mm);  // the particles' m: with R_o when it is used
+      if (out.initialised) r.initialised.push_back(out.frame);
+      r.mean_error += liex_test::mean_joint_error(out.positions, seq.truth[f]);
+    }
+    r.mean_error /= static_cast<double>(seq.depth.size());
+    return r;
+  };
+  const TrackRun plain = track(fixture().estimator, true, 1);  // asked, but the model has no check
+  const TrackRun off = track(checked, false, 1);
+  const TrackRun on = track(checked, true, 1);
+  std::printf("mouse walk: tracking %.2f mm without R_o in the weights, %.2f mm with\n", off.mean_error, on.mean_error);
+  EXPECT_FALSE(same_track(off, on));
+  EXPECT_TRUE(std::isfinite(on.mean_error));
+  EXPECT_LT(on.mean_error, 2.0 * off.mean_error + 5.0);  // a sane track, not a lost one
+  EXPECT_TRUE(same_track(on, track(checked, true, 2)));    // thread-count independent
+  // On a model without a check the option changes nothing.
+  EXPECT_TRUE(same_track(plain, track(fixture().estimator, false, 1)));
+}
+
 TEST(LieXTracker, ReinitialisesWhenTheObjectJumps) {
   constexpr int kJump = 10;
   const auto seq = liex_test::render_walk(20, 33, kJump);
