@@ -1,8 +1,8 @@
 // The tank the synthetic fish swim in: what the top-view camera sees and where the water is.
 //
 // A real action data set only holds what the camera recorded: a fish that swims out of the field
-// of view, below the tank bottom or above the water surface is not in it. The generators
-// of the action sequences (fish_actions.hpp) therefore keeps every joint of every frame inside a
+// of view, below the tank bottom or above the water surface is not in it. The generator of the
+// action sequences (fish_actions.hpp) therefore keeps every joint of every frame inside a
 // box (FishTank, camera frame of the tank: z toward the camera, the fish at z < 0):
 //
 //   x, y ∈ [−half_width, half_width]             the field of view, 140 × 140 mm: the real BII fish
@@ -14,7 +14,7 @@
 //                                                 margin = the body's half-thickness and then some
 //
 // Tools (all deterministic):
-//   tank_overflow(track, scale, tank)  how far (mm) and in how many frames a track leaves the box
+//   tank_overflow(track, tank)         how far (mm) and in how many frames a track leaves the box
 //   fit_pitch_to_tank(c, ...)          scales a motion's pitch down (bisection) until its vertical
 //                                      travel fits the water column from a given start depth
 //                                      (a dive in a shallow tank descends less steeply; a motion
