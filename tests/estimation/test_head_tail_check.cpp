@@ -14,22 +14,14 @@
 #include <liex/skeletons/mouse.hpp>
 
 #include "estimation/rendered_set.hpp"
+#include "learn/mean_leaf_forest.hpp"
 
 namespace {
 
 using Model = liex::MouseSkeleton;
 using Forest = liex::learn::RandomForestRegressor<liex::PoseIndexedFeature>;
 
-liex::learn::ForestParams check_forest() {
-  liex::learn::ForestParams fp;
-  fp.trees = 8;
-  fp.tree.max_depth = 12;
-  fp.tree.candidate_features = 200;
-  fp.tree.candidate_thresholds = 8;
-  fp.tree.leaf_mode = liex::learn::LeafMode::mean;
-  fp.seed = 31;
-  return fp;
-}
+liex::learn::ForestParams check_forest() { return liex_test::mean_leaf_forest(8, 12, 200, 31); }
 
 TEST(HeadTailCheck, TellsTheTruthFromTheReversedTruthOnUnseenMice) {
   const Model model;

@@ -13,6 +13,7 @@
 #include <liex/skeletons/mouse.hpp>
 
 #include "estimation/rendered_set.hpp"
+#include "learn/mean_leaf_forest.hpp"
 
 namespace {
 
@@ -30,14 +31,7 @@ liex::LearnedMetric<Model, Forest> train_metric(const Model& model, const liex_t
   mo.sampling.half_x = mo.sampling.half_y = 20.0f;
   mo.sampling.surface_fraction = surface_fraction;
   mo.seed = 11;
-  liex::learn::ForestParams fp;
-  fp.trees = 10;
-  fp.tree.max_depth = 12;
-  fp.tree.candidate_features = 200;
-  fp.tree.candidate_thresholds = 8;
-  fp.tree.leaf_mode = liex::learn::LeafMode::mean;
-  fp.seed = 12;
-  return liex::LearnedMetric<Model, Forest>::train(model, train.examples, mo, fp);
+  return liex::LearnedMetric<Model, Forest>::train(model, train.examples, mo, liex_test::mean_leaf_forest(10, 12, 200, 12));
 }
 
 /// Mean over `test` of the predicted error of the truth moved `dz` mm along the camera axis minus

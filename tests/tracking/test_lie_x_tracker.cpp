@@ -10,6 +10,7 @@
 #include <liex/tracking/lie_x_tracker.hpp>
 #include <liex/tracking/smoothing.hpp>
 
+#include "learn/mean_leaf_forest.hpp"
 #include "tracking/tracker_fixture.hpp"
 
 namespace {
@@ -38,8 +39,9 @@ struct TrackRun {
   int reinitialisations = 0;
 };
 
-TrackRun run(const liex_test::RenderedTrack& seq, const TrackerOptions& o) {
-  Tracker tracker(fixture().estimator, o);
+TrackRun run(const liex_test::RenderedTrack& seq, const TrackerOptions& o,
+             const liex_test::TrackEstimator& estimator = fixture().estimator) {
+  Tracker tracker(estimator, o);
   TrackRun r;
   for (std::size_t f = 0; f < seq.depth.size(); ++f) {
     const auto& out = tracker.track(seq.depth[f], seq.camera);
@@ -118,31 +120,14 @@ TEST(LieXTracker, HeadTailCheckEntersTheParticleWeightsOnlyWhenAsked) {
   const auto train = liex_test::render_set(model, liex::render::Species::mouse, 60, 61, liex_test::mouse_track_view());
   liex::HeadTailCheckOptions ho;
   ho.pairs_per_image = 2;
-  liex::learn::ForestParams fp;
-  fp.trees = 4;
-  fp.tree.max_depth = 10;
-  fp.tree.candidate_features = 60;
-  fp.tree.candidate_thresholds = 8;
-  fp.tree.leaf_mode = liex::learn::LeafMode::mean;
-  fp.seed = 62;
-  checked.set_head_tail_check(liex::HeadTailCheck<TrackModel, TrackForest>::train(model, train.examples, ho, fp));
+  checked.set_head_tail_check(liex::HeadTailCheck<TrackModel, TrackForest>::train(
+      model, train.examples, ho, liex_test::mean_leaf_forest(4, 10, 60, 62)));
   auto track = [&](const liex_test::TrackEstimator& est, bool use_check, int threads) {
     TrackerOptions o;
     o.seed = 4;
     o.threads = threads;
     o.head_tail_check = use_check;
-    Tracker tracker(est, o);
-    TrackRun r;
-    const auto& seq = fixture().walk;
-    for (std::size_t f = 0; f < seq.depth.size(); ++f) {
-      const auto& out = tracker.track(seq.depth[f], seq.camera);
-      r.positions.push_back(out.positions);
-      r.predicted.push_back(out.best_error_mm);  // the particles' m: with R_o when it is used
-      if (out.initialised) r.initialised.push_back(out.frame);
-      r.mean_error += liex_test::mean_joint_error(out.positions, seq.truth[f]);
-    }
-    r.mean_error /= static_cast<double>(seq.depth.size());
-    return r;
+    return run(fixture().walk, o, est);
   };
   const TrackRun plain = track(fixture().estimator, true, 1);  // asked, but the model has no check
   const TrackRun off = track(checked, false, 1);

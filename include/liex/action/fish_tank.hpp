@@ -84,14 +84,19 @@ inline std::vector<Eigen::Vector3d> track_joints(const PoseTrack<FishSkeleton>& 
 
 inline double outside(double v, double lo, double hi) { return std::max({0.0, lo - v, v - hi}); }
 
-/// The z range of a motion integrated from depth 0.
-inline void z_range(const FishControls& c, double scale, double& lo, double& hi) {
+/// The lowest and highest z of `joints`.
+inline void z_range(const std::vector<Eigen::Vector3d>& joints, double& lo, double& hi) {
   lo = std::numeric_limits<double>::infinity();
   hi = -lo;
-  for (const auto& p : track_joints(integrate_fish_motion(c, FishState{}, scale))) {
+  for (const auto& p : joints) {
     lo = std::min(lo, p.z());
     hi = std::max(hi, p.z());
   }
+}
+
+/// The joints of a motion integrated from the origin with heading 0.
+inline std::vector<Eigen::Vector3d> motion_joints(const FishControls& c, double scale) {
+  return track_joints(integrate_fish_motion(c, FishState{}, scale));
 }
 
 }  // namespace fish_tank_detail
@@ -121,7 +126,7 @@ inline double fit_pitch_to_tank(FishControls& c, double scale, const FishTank& t
                                 double start_z = std::numeric_limits<double>::quiet_NaN()) {
   const auto fits = [&](const FishControls& m) {
     double lo = 0.0, hi = 0.0;
-    fish_tank_detail::z_range(m, scale, lo, hi);
+    fish_tank_detail::z_range(fish_tank_detail::motion_joints(m, scale), lo, hi);
     if (std::isnan(start_z)) return hi - lo <= tank.z_high() - tank.z_low();
     return start_z + lo >= tank.z_low() && start_z + hi <= tank.z_high();
   };
@@ -140,9 +145,9 @@ inline double fit_pitch_to_tank(FishControls& c, double scale, const FishTank& t
 
 /// A start state for `c` that keeps the whole motion in the tank (see the header comment).
 inline FishState place_in_tank(const FishControls& c, double scale, const FishTank& tank, Rng& rng) {
-  const auto joints = fish_tank_detail::track_joints(integrate_fish_motion(c, FishState{}, scale));
-  double zlo = std::numeric_limits<double>::infinity(), zhi = -zlo;
-  for (const auto& p : joints) zlo = std::min(zlo, p.z()), zhi = std::max(zhi, p.z());
+  const auto joints = fish_tank_detail::motion_joints(c, scale);
+  double zlo = 0.0, zhi = 0.0;
+  fish_tank_detail::z_range(joints, zlo, zhi);
   FishState s;
   const double z0 = tank.z_low() - zlo, z1 = tank.z_high() - zhi;
   s.position.z() = z0 <= z1 ? uniform(rng, z0, z1) : 0.5 * (z0 + z1);
