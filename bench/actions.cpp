@@ -44,7 +44,7 @@ const ActionBenchData& data() {
     const auto fishes = liex::fish_individuals();
     for (int a = 0; a < liex::fish_action_count; ++a) {
       const auto c = liex::fish_action_controls(static_cast<liex::FishAction>(a), fishes[5], 32, rng);
-      auto t = liex::integrate_fish_motion(c, liex::random_tank_state(rng), fishes[5].scale);
+      auto t = liex::integrate_fish_motion(c, liex::place_in_tank(c, fishes[5].scale, liex::FishTank{}, rng), fishes[5].scale);
       liex::apply_tracking_noise(t, liex::FishTrackingNoise{}, rng);
       b.queries.push_back(std::move(t));
     }

@@ -24,6 +24,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -303,16 +304,6 @@ inline FishControls fish_action_controls(FishAction action, const FishIndividual
   return c;
 }
 
-/// A random place in the tank (camera coordinates, mm: x, y across the central 120 mm of the field
-/// of view, the water 400–430 mm below the top-view camera) and heading. The long recordings
-/// (fish_recording.hpp) start here; the action sequences are placed with place_in_tank instead.
-inline FishState random_tank_state(Rng& rng) {
-  FishState s;
-  s.position = Eigen::Vector3d(uniform(rng, -60.0, 60.0), uniform(rng, -60.0, 60.0), uniform(rng, -430.0, -400.0));
-  s.heading = uniform(rng, -fish_detail::pi, fish_detail::pi);
-  return s;
-}
-
 struct FishActionOptions {
   std::uint64_t seed = 1;
   int n_train = 426;           ///< paper: 426 training sequences (fish 1–5) …
@@ -322,6 +313,7 @@ struct FishActionOptions {
   bool noisy = true;           ///< false: the ground-truth poses themselves
   FishTrackingNoise noise;
   FishTank tank;               ///< every joint of every frame stays in it (fish_tank.hpp)
+  double pivot = fish_turning_pivot;  ///< turning centre, body lengths behind the head (integrate_fish_motion)
   int threads = 0;
   /// The full-pipeline hook: when set, each test and training track is `estimate(truth, seed)`
   /// (e.g. render every frame and run the fish estimator / tracker) instead of truth + noise.
@@ -394,8 +386,8 @@ inline FishActionSet generate_fish_actions(const FishActionOptions& o = {}) {
     const Job& job = jobs[k];
     const FishIndividual& fish = fishes[static_cast<std::size_t>(job.fish)];
     FishControls c = fish_action_controls(job.action, fish, job.frames, rng);
-    fit_pitch_to_tank(c, fish.scale, o.tank);
-    set.truth[k] = integrate_fish_motion(c, place_in_tank(c, fish.scale, o.tank, rng), fish.scale);
+    fit_pitch_to_tank(c, fish.scale, o.tank, std::numeric_limits<double>::quiet_NaN(), o.pivot);
+    set.truth[k] = integrate_fish_motion(c, place_in_tank(c, fish.scale, o.tank, rng, o.pivot), fish.scale, nullptr, o.pivot);
     if (o.estimate) {
       set.tracks[k] = o.estimate(set.truth[k], set.estimate_seeds[k]);
     } else {

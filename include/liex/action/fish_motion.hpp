@@ -10,7 +10,8 @@
 // integrate_fish_motion turns controls + a start state (position, heading) into a PoseTrack of the
 // FishSkeleton: base = T(p_k) · R_z(ψ_k + recoil_k) · R_x(−α_k) (the home fish lies along +y from the
 // head, so the head looks along −y of its frame; R_x(−α) lifts the head by α), joint yaws = bend.
-// Position p integrates `advance` along the head direction R_z(ψ) R_x(−α)·(0, −1, 0).
+// Position p integrates `advance` along the head direction R_z(ψ) R_x(−α)·(0, −1, 0); heading changes
+// turn the body about the head, or about a point further back (`pivot`, e.g. the centre of mass).
 //
 // apply_tracking_noise corrupts a track the way a pose estimator / tracker does (paper, "common pose
 // estimation errors": orientation flips, displacement along z, sub-optimal shape fits) on top of a
@@ -35,6 +36,8 @@ namespace liex {
 
 inline constexpr int fish_spine_joints = 19;  ///< 1-DoF joints spine_1 … spine_19
 inline constexpr double fish_fps = 50.0;      ///< the paper's fish camera (Raytrix R5, 50 FPS)
+/// Where a fish turns about (its centre of mass), in body lengths behind the head: about a third.
+inline constexpr double fish_turning_pivot = 1.0 / 3.0;
 
 /// Per-frame controls of a fish motion (see the header comment).
 struct FishControls {
@@ -65,33 +68,44 @@ struct FishControls {
   }
 };
 
-/// Where a motion starts: head position (mm, camera frame of the tank) and heading ψ (rad).
+/// Where a motion starts: head position (mm, camera frame of the tank), heading ψ (rad) and the
+/// pitch the body had there (rad; only used to place the turning centre, see integrate_fish_motion).
 struct FishState {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   double heading = 0.0;
+  double pitch = 0.0;
 };
 
 /// Builds the pose track of `controls` from `start` at skeleton scale `scale` (time stamps 0, 1, …
-/// in frames). `end` (optional) receives the state after the last frame.
+/// in frames). `end` (optional) receives the state after the last frame. `pivot` is where on the
+/// body heading changes turn it, in body lengths (30 mm × scale) behind the head: 0 turns the body
+/// about the head (its tail swings round); about ⅓ is a fish's centre of mass, about which a real
+/// fish turns (the head swings one way, the tail the other). The forward advance moves that point.
 inline PoseTrack<FishSkeleton> integrate_fish_motion(const FishControls& controls, const FishState& start, double scale,
-                                                     FishState* end = nullptr) {
+                                                     FishState* end = nullptr, double pivot = fish_turning_pivot) {
   const FishSkeleton fish;
   PoseTrack<FishSkeleton> track;
   track.reserve(static_cast<std::size_t>(controls.size()));
-  Eigen::Vector3d p = start.position;
+  const Eigen::Vector3d behind(0.0, pivot * 30.0 * scale, 0.0);  // head → pivot in the body frame
   double psi = start.heading;
+  double alpha = start.pitch;
+  Eigen::Vector3d c = start.position;  // the turning centre (the head when pivot = 0)
+  if (pivot != 0.0) c += SO3d::rot_z(psi) * (SO3d::rot_x(-alpha) * behind);
+  Eigen::Vector3d p = start.position;
   for (int k = 0; k < controls.size(); ++k) {
     const auto i = static_cast<std::size_t>(k);
     psi += controls.turn[i];
-    const SO3d travel = SO3d::rot_z(psi) * SO3d::rot_x(-controls.pitch[i]);
-    p += controls.advance[i] * (travel * Eigen::Vector3d(0.0, -1.0, 0.0));
-    const SE3d base(SO3d::rot_z(psi + controls.recoil[i]) * SO3d::rot_x(-controls.pitch[i]), p);
+    alpha = controls.pitch[i];
+    const SO3d travel = SO3d::rot_z(psi) * SO3d::rot_x(-alpha);
+    c += controls.advance[i] * (travel * Eigen::Vector3d(0.0, -1.0, 0.0));
+    p = pivot != 0.0 ? Eigen::Vector3d(c - travel * behind) : c;
+    const SE3d base(SO3d::rot_z(psi + controls.recoil[i]) * SO3d::rot_x(-alpha), p);
     FishSkeleton::Params q = FishSkeleton::Params::Zero();
     set_base_transform(fish, q, base);
     for (int j = 1; j <= fish_spine_joints; ++j) q(FishSkeleton::dof_start(j)) = controls.bend_at(k, j);
     track.push_back(q, scale, static_cast<double>(k));
   }
-  if (end) *end = {p, psi};
+  if (end) *end = {p, psi, alpha};
   return track;
 }
 

@@ -26,10 +26,8 @@
 //                                      heading fits (a long fast scoot is longer than the view)
 //                                      the tried heading with the least overflow, centred
 //
-// Not used by the long recordings (fish_recording.hpp): they integrate one fish over minutes and a
-// fish at a wall cannot turn away from it in the motion model (it turns about its head, so turning
-// away swings the tail into the wall); keeping it inside would need a turning model about the
-// centre of mass.
+// The long recordings (fish_recording.hpp) cannot choose a start for each action (the fish goes on
+// from where it is); they plan their segments to stay in the same box instead.
 //
 // Whole tracks move rigidly with their start state (integrate_fish_motion from (p, ψ) is the track
 // from the origin moved by R_z(ψ), p), so the footprint is computed once per motion.
@@ -94,9 +92,9 @@ inline void z_range(const std::vector<Eigen::Vector3d>& joints, double& lo, doub
   }
 }
 
-/// The joints of a motion integrated from the origin with heading 0.
-inline std::vector<Eigen::Vector3d> motion_joints(const FishControls& c, double scale) {
-  return track_joints(integrate_fish_motion(c, FishState{}, scale));
+/// The joints of a motion integrated from the origin with heading 0 (turning about `pivot`).
+inline std::vector<Eigen::Vector3d> motion_joints(const FishControls& c, double scale, double pivot) {
+  return track_joints(integrate_fish_motion(c, FishState{}, scale, nullptr, pivot));
 }
 
 }  // namespace fish_tank_detail
@@ -122,11 +120,13 @@ inline TankOverflow tank_overflow(const PoseTrack<FishSkeleton>& track, const Fi
 /// Scales `c.pitch` by the largest factor in [0, 1] (bisection, 1/2^24 resolution) for which the
 /// motion started at depth `start_z` stays in the water column; returns the factor (1 = untouched).
 /// With `start_z` = NaN the motion may start at any depth (only its vertical extent must fit).
+/// `pivot`: the motion's turning centre (integrate_fish_motion).
 inline double fit_pitch_to_tank(FishControls& c, double scale, const FishTank& tank,
-                                double start_z = std::numeric_limits<double>::quiet_NaN()) {
+                                double start_z = std::numeric_limits<double>::quiet_NaN(),
+                                double pivot = fish_turning_pivot) {
   const auto fits = [&](const FishControls& m) {
     double lo = 0.0, hi = 0.0;
-    fish_tank_detail::z_range(fish_tank_detail::motion_joints(m, scale), lo, hi);
+    fish_tank_detail::z_range(fish_tank_detail::motion_joints(m, scale, pivot), lo, hi);
     if (std::isnan(start_z)) return hi - lo <= tank.z_high() - tank.z_low();
     return start_z + lo >= tank.z_low() && start_z + hi <= tank.z_high();
   };
@@ -143,9 +143,11 @@ inline double fit_pitch_to_tank(FishControls& c, double scale, const FishTank& t
   return good;
 }
 
-/// A start state for `c` that keeps the whole motion in the tank (see the header comment).
-inline FishState place_in_tank(const FishControls& c, double scale, const FishTank& tank, Rng& rng) {
-  const auto joints = fish_tank_detail::motion_joints(c, scale);
+/// A start state for `c` that keeps the whole motion in the tank (see the header comment), for a
+/// motion integrated with turning centre `pivot`.
+inline FishState place_in_tank(const FishControls& c, double scale, const FishTank& tank, Rng& rng,
+                               double pivot = fish_turning_pivot) {
+  const auto joints = fish_tank_detail::motion_joints(c, scale, pivot);
   double zlo = 0.0, zhi = 0.0;
   fish_tank_detail::z_range(joints, zlo, zhi);
   FishState s;
