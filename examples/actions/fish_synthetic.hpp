@@ -87,8 +87,12 @@ inline FishPipelineRun make_fish_pipeline(const Settings& st, int sequences) {
     po.progress = [sequences, step, start = std::chrono::steady_clock::now()](const liex::FishPipelineTotals& t) {
       if (t.sequences % step != 0 && t.sequences < sequences) return;
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr, "[liex-actions] pipeline: %d/%d sequences, %d frames (%.1f frames/s), %d held\n", t.sequences,
-                   sequences, t.frames, s > 0 ? t.frames / s : 0.0, t.held());
+      if (t.sequences <= sequences)
+        std::fprintf(stderr, "[liex-actions] pipeline: %d/%d sequences, %d frames (%.1f frames/s), %d held\n", t.sequences,
+                     sequences, t.frames, s > 0 ? t.frames / s : 0.0, t.held());
+      else  // the long recordings of --continuous go through the same hook afterwards
+        std::fprintf(stderr, "[liex-actions] pipeline: %d sequences and %d recordings, %d frames (%.1f frames/s), %d held\n",
+                     sequences, t.sequences - sequences, t.frames, s > 0 ? t.frames / s : 0.0, t.held());
     };
   }
   p.hook = liex::make_fish_pipeline_estimate(std::move(*estimator), po, p.log);
@@ -108,7 +112,7 @@ inline nlohmann::ordered_json report_fish_tracks(const liex::FishActionSet& set,
     std::printf("pipeline            %s, K_t %d: %d frames of %d sequences in %.1f s (%.1f frames/s, %d threads; per "
                 "thread %.1f frames/s: render %.1f s, estimate %.1f s)\n",
                 pipe->info["mode"].get<std::string>().c_str(), pipe->info["K_t"].get<int>(), t.frames, t.sequences, seconds,
-                fps, threads, thread_fps, t.render_seconds, t.estimate_seconds);
+                fps, liex::ThreadPool::resolve(threads), thread_fps, t.render_seconds, t.estimate_seconds);
     std::printf("held frames         %d (%d without the fish in view, %d non-finite estimates) in %d sequences%s\n",
                 t.held(), t.not_visible, t.failed, t.sequences_with_held_frames,
                 pipe->info["mode"] == "track" ? (", " + std::to_string(t.reinitialisations) + " re-initialisations").c_str() : "");

@@ -19,9 +19,13 @@ namespace liex {
 
 class ThreadPool {
  public:
+  /// The number of threads a pool of `threads` has: ≤ 0 means std::thread::hardware_concurrency().
+  static int resolve(int threads) {
+    return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  }
   /// `threads` ≤ 0 means std::thread::hardware_concurrency(). A pool of 1 runs everything inline.
   explicit ThreadPool(int threads = 0) {
-    int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int n = resolve(threads);
     for (int i = 1; i < n; ++i) workers_.emplace_back([this] { worker_loop(); });
   }
   ThreadPool(const ThreadPool&) = delete;
