@@ -294,19 +294,20 @@ inline int run_fish_synthetic(const Settings& st) {
         const auto k = static_cast<std::size_t>(i);
         *tracks[k] = pipe->hook(*tracks[k], seed_of(k));
       });
-      // The recordings are not kept inside the field of view: say how much of each was held.
+      // Say how much of each recording was held (none since the recordings stay in the tank; a held
+      // frame means the estimate failed or the fish was out of view).
       nlohmann::ordered_json held = nlohmann::ordered_json::array();
       for (std::size_t i = 0; i < tracks.size(); ++i) {
         const auto r = pipe->log->find(seed_of(i));
         const int fish_id = i == 0 ? ro.fish : static_cast<int>(i);
         if (!r) continue;
         held.push_back({{"fish", fish_id}, {"frames", r->frames}, {"held", r->held()}});
-        std::printf("pipeline recording  fish %d (%s): %d of %d frames held (fish out of view)\n", fish_id,
+        std::printf("pipeline recording  fish %d (%s): %d of %d frames held (fish out of view or no estimate)\n", fish_id,
                     i == 0 ? "test" : "training", r->held(), r->frames);
         if (r->held() * 10 > r->frames)
           warn("the pipeline held " + std::to_string(r->held()) + " of " + std::to_string(r->frames) +
                " frames of the recording of fish " + std::to_string(fish_id) +
-               ": the fish left the field of view; its labels are not meaningful");
+               " (out of view or no estimate); its labels are not meaningful");
       }
       pipe->info["recordings"] = held;
     }
