@@ -92,8 +92,14 @@ TEST(FishRecording, EveryFishStaysInTheTankAndEveryActionOccurs) {
   }
 }
 
-TEST(FishRecording, TooSmallATankIsRefused) {
+TEST(FishRecording, TooSmallATankAndBadOptionsAreRefused) {
   FishRecordingOptions o;
-  o.tank.half_width = 20.0;  // smaller than the fish
+  o.tank.half_width = 15.0;  // less than the ⅔ body length (18.4 mm for fish 6) the tail needs to swing round
+  EXPECT_THROW(generate_fish_recording(o), std::invalid_argument);
+  o = {};
+  o.pivot = 1.5;
+  EXPECT_THROW(generate_fish_recording(o), std::invalid_argument);
+  o = {};
+  o.lookahead = std::nan("");
   EXPECT_THROW(generate_fish_recording(o), std::invalid_argument);
 }

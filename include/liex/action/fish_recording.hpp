@@ -37,7 +37,6 @@
 #include "liex/action/fish_motion.hpp"
 #include "liex/action/fish_tank.hpp"
 #include "liex/action/pose_track.hpp"
-#include "liex/kinematics/pose.hpp"
 #include "liex/util/random.hpp"
 
 namespace liex {
@@ -121,7 +120,9 @@ inline FishRecording generate_fish_recording(const FishRecordingOptions& o = {})
   const FishIndividual fish = fish_individuals()[static_cast<std::size_t>(o.fish - 1)];
   const double body = 30.0 * fish.scale;
   const FishTank& tank = o.tank;
-  if (tank.half_width <= body || tank.z_high() - tank.z_low() <= 0.5 * body)
+  if (!(o.pivot >= 0.0 && o.pivot <= 1.0) || !(o.lookahead >= 0.0))
+    throw std::invalid_argument("generate_fish_recording: pivot must be in [0, 1] and lookahead ≥ 0 (body lengths)");
+  if (tank.half_width <= std::max(o.pivot, 1.0 - o.pivot) * body || tank.z_high() - tank.z_low() <= 0.5 * body)
     throw std::invalid_argument("generate_fish_recording: the tank is too small for the fish to turn round in");
   Rng rng = make_stream(o.seed, 0x7265636fULL);
   FishRecording rec;
