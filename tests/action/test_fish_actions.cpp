@@ -122,6 +122,8 @@ TEST(FishActions, DeterministicForAnyThreadCountAndSeedDependent) {
   o.seed = 2;
   const FishActionSet c = generate_fish_actions(o);
   EXPECT_NE(a.tracks[0].params[3], c.tracks[0].params[3]);
+  o.pivot = std::nan("");  // a turning centre that is not on the body
+  EXPECT_THROW(generate_fish_actions(o), std::invalid_argument);
 }
 
 TEST(FishActions, ClassesFollowTheirDefinitions) {

@@ -345,6 +345,8 @@ inline int fish_cell_count(int total, int fishes, int a, int f) {
 inline FishActionSet generate_fish_actions(const FishActionOptions& o = {}) {
   if (o.n_train < 0 || o.n_test < 0 || o.max_frames < 7)
     throw std::invalid_argument("generate_fish_actions: negative set sizes or max_frames < 7");
+  if (!(o.pivot >= 0.0 && o.pivot <= 1.0))
+    throw std::invalid_argument("generate_fish_actions: pivot must be in [0, 1] (body lengths behind the head)");
   const auto fishes = fish_individuals();
   struct Job {
     FishAction action;
