@@ -55,6 +55,15 @@ struct FishControls {
   }
   double& bend_at(int k, int j) { return bend[static_cast<std::size_t>(k * fish_spine_joints + j - 1)]; }
   double bend_at(int k, int j) const { return bend[static_cast<std::size_t>(k * fish_spine_joints + j - 1)]; }
+  /// Keeps the first `n` frames (n ≤ size()).
+  void truncate(int n) {
+    const auto m = static_cast<std::size_t>(n);
+    advance.resize(m);
+    turn.resize(m);
+    pitch.resize(m);
+    recoil.resize(m);
+    bend.resize(m * fish_spine_joints);
+  }
   /// Appends frames [first, first + count) of `o`.
   void append(const FishControls& o, int first, int count) {
     for (int k = first; k < first + count; ++k) {

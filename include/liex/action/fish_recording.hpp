@@ -166,7 +166,7 @@ inline FishRecording generate_fish_recording(const FishRecordingOptions& o = {})
         const int len = lo + static_cast<int>(uniform_index(rng, static_cast<std::uint64_t>(hi - lo + 1)));
         FishControls c = fish_action_controls(action, fish, len, rng);
         const int take = std::min(len, left);
-        if (take < len) c = d::slice(c, 0, take);
+        c.truncate(take);
         fit_pitch_to_tank(c, fish.scale, tank, here.position.z(), o.pivot);
         Draw draw{d::slice(cat, fixed, b - fixed), d::slice(out, fixed, b - fixed), {}, action, 0.0};
         draw.raw.append(c, 0, take);
@@ -185,7 +185,8 @@ inline FishRecording generate_fish_recording(const FishRecordingOptions& o = {})
     }
     if (!found) ++rec.misfits;
     rec.segments.push_back({b, best.pend.size() - (b - fixed), best.action});
-    cat = d::slice(cat, 0, fixed), out = d::slice(out, 0, fixed);
+    cat.truncate(fixed);
+    out.truncate(fixed);
     cat.append(best.raw, 0, best.raw.size());
     out.append(best.pend, 0, best.pend.size());
     rec.truth.params.resize(static_cast<std::size_t>(fixed));
