@@ -1,5 +1,6 @@
 // Synthetic pose tracks for the action tests: smooth random motion of any kinematic model, and two
-// kinds of fish swimming (straight "scoot" and turning), plus FK "measurements" of a track.
+// kinds of fish swimming (straight "scoot" and turning), plus FK "measurements" of a track and a
+// fish track's head position.
 #pragma once
 
 #include <cmath>
@@ -100,6 +101,11 @@ template <liex::KinematicModel M>
 liex::PoseTrack<M> transformed(const M& model, liex::PoseTrack<M> track, const liex::SE3<typename M::Scalar>& a) {
   for (auto& p : track.params) liex::set_joint_twist(model, p, 0, (a * liex::base_transform(model, p)).log());
   return track;
+}
+
+/// The head (base joint) position of frame `k` of a fish track.
+inline Eigen::Vector3d fish_head(const liex::PoseTrack<liex::FishSkeleton>& t, int k) {
+  return liex::base_transform(liex::FishSkeleton(), t.params[static_cast<std::size_t>(k)]).translation();
 }
 
 }  // namespace action_test

@@ -18,7 +18,10 @@
 #include "liex/action/fish_tank.hpp"
 #include "liex/kinematics/forward_kinematics.hpp"
 
+#include "action/action_test_util.hpp"
+
 using namespace liex;
+using action_test::fish_head;
 
 namespace {
 
@@ -47,10 +50,6 @@ double turn_angle(const PoseTrack<FishSkeleton>& t) {
     total += wrap(heading_of(base_transform(fish, t.params[static_cast<std::size_t>(k)])) -
                   heading_of(base_transform(fish, t.params[static_cast<std::size_t>(k - 1)])));
   return std::abs(total);
-}
-
-Eigen::Vector3d head(const PoseTrack<FishSkeleton>& t, int k) {
-  return base_transform(FishSkeleton(), t.params[static_cast<std::size_t>(k)]).translation();
 }
 
 double max_total_bend(const PoseTrack<FishSkeleton>& t) {
@@ -133,8 +132,8 @@ TEST(FishActions, ClassesFollowTheirDefinitions) {
     const auto& t = set.truth[i];
     const double body = 30.0 * t.scales[0];
     turn[set.actions[i]].push_back(turn_angle(t) * 180.0 / std::numbers::pi);
-    rise[set.actions[i]].push_back((head(t, t.size() - 1) - head(t, 0)).z() / body);
-    travel[set.actions[i]].push_back((head(t, t.size() - 1) - head(t, 0)).norm() / body);
+    rise[set.actions[i]].push_back((fish_head(t, t.size() - 1) - fish_head(t, 0)).z() / body);
+    travel[set.actions[i]].push_back((fish_head(t, t.size() - 1) - fish_head(t, 0)).norm() / body);
     bend[set.actions[i]].push_back(max_total_bend(t) * 180.0 / std::numbers::pi);
   }
   auto mean = [](const std::vector<double>& v) {
@@ -208,7 +207,7 @@ TEST(FishTank, PitchIsScaledOnlyWhereTheWaterColumnIsTooShallow) {
   EXPECT_LE(ov.max_mm, 1e-3);  // fits up to the bisection's resolution
   // Still a dive: the head ends lower than it starts.
   const auto t = integrate_fish_motion(dive, s, fish.scale);
-  EXPECT_LT(head(t, t.size() - 1).z(), head(t, 0).z() - 5.0);
+  EXPECT_LT(fish_head(t, t.size() - 1).z(), fish_head(t, 0).z() - 5.0);
   // From a given depth: a dive started just above the bottom cannot go down far.
   FishControls d2 = fish_action_controls(FishAction::dive, fish, 60, rng);
   EXPECT_LT(fit_pitch_to_tank(d2, fish.scale, tank, tank.z_low() + 2.0), 0.5);
@@ -233,7 +232,7 @@ TEST(FishTank, PlacementKeepsMotionsInsideAndReportsWhatCannotFit) {
   const TankOverflow ov = tank_overflow(t, tank);
   EXPECT_GT(ov.frames_outside, 0);
   EXPECT_LT(ov.max_mm, 0.5 * (240.0 + 30.0 - 2.0 * tank.half_width));  // better than along an axis
-  const Eigen::Vector3d mid = 0.5 * (head(t, 0) + head(t, t.size() - 1));
+  const Eigen::Vector3d mid = 0.5 * (fish_head(t, 0) + fish_head(t, t.size() - 1));
   EXPECT_LT(mid.head<2>().norm(), 15.0);
   // A motion placed in a tank that is just too small still gets a finite start state.
   tank.half_width = 5.0;

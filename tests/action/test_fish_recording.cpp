@@ -12,13 +12,12 @@
 #include "liex/action/fish_tank.hpp"
 #include "liex/kinematics/forward_kinematics.hpp"
 
+#include "action/action_test_util.hpp"
+
 using namespace liex;
+using action_test::fish_head;
 
 namespace {
-
-Eigen::Vector3d head(const PoseTrack<FishSkeleton>& t, int k) {
-  return base_transform(FishSkeleton{}, t.params[static_cast<std::size_t>(k)]).translation();
-}
 
 /// A motion that only turns: `frames` frames, a total heading change of `total` rad.
 FishControls turn_in_place(int frames, double total) {
@@ -46,9 +45,9 @@ TEST(FishMotion, HeadingChangesTurnTheBodyAboutThePivot) {
       EXPECT_LT((centre - centre0).norm(), 1e-9) << "pivot " << pivot << " frame " << k;
     }
     // Half a turn moves the head to the other side of the pivot.
-    EXPECT_NEAR((head(t, t.size() - 1) - start.position).norm(), 2.0 * pivot * body, 1e-9);
+    EXPECT_NEAR((fish_head(t, t.size() - 1) - start.position).norm(), 2.0 * pivot * body, 1e-9);
     EXPECT_NEAR(end.heading, start.heading + std::numbers::pi, 1e-12);
-    EXPECT_TRUE(end.position.isApprox(head(t, t.size() - 1)));
+    EXPECT_TRUE(end.position.isApprox(fish_head(t, t.size() - 1)));
   }
   // Continuing from the end state gives the same track as integrating in one go.
   FishControls two = c;
@@ -57,7 +56,7 @@ TEST(FishMotion, HeadingChangesTurnTheBodyAboutThePivot) {
   FishState mid;
   integrate_fish_motion(c, start, scale, &mid);
   const auto second = integrate_fish_motion(c, mid, scale);
-  for (int k = 0; k < second.size(); ++k) EXPECT_LT((head(second, k) - head(whole, c.size() + k)).norm(), 1e-9);
+  for (int k = 0; k < second.size(); ++k) EXPECT_LT((fish_head(second, k) - fish_head(whole, c.size() + k)).norm(), 1e-9);
 }
 
 TEST(FishRecording, EveryFishStaysInTheTankAndEveryActionOccurs) {
@@ -82,7 +81,7 @@ TEST(FishRecording, EveryFishStaysInTheTankAndEveryActionOccurs) {
     // The fish uses the tank: its head gets within 25 mm of a side wall and crosses the middle.
     double widest = 0.0, nearest_middle = 1e9;
     for (int k = 0; k < r.truth.size(); ++k) {
-      const Eigen::Vector3d h = head(r.truth, k);
+      const Eigen::Vector3d h = fish_head(r.truth, k);
       widest = std::max({widest, std::abs(h.x()), std::abs(h.y())});
       nearest_middle = std::min(nearest_middle, h.head<2>().norm());
     }

@@ -85,6 +85,12 @@ struct FishState {
   double pitch = 0.0;
 };
 
+/// The point `pivot` body lengths (30 mm × scale) behind the head of a straight fish in state `s`:
+/// its turning centre (see integrate_fish_motion).
+inline Eigen::Vector3d fish_turning_centre(const FishState& s, double scale, double pivot) {
+  return s.position + SO3d::rot_z(s.heading) * (SO3d::rot_x(-s.pitch) * Eigen::Vector3d(0.0, pivot * 30.0 * scale, 0.0));
+}
+
 /// Builds the pose track of `controls` from `start` at skeleton scale `scale` (time stamps 0, 1, …
 /// in frames). `end` (optional) receives the state after the last frame. `pivot` is where on the
 /// body heading changes turn it, in body lengths (30 mm × scale) behind the head: 0 turns the body
@@ -98,8 +104,7 @@ inline PoseTrack<FishSkeleton> integrate_fish_motion(const FishControls& control
   const Eigen::Vector3d behind(0.0, pivot * 30.0 * scale, 0.0);  // head → pivot in the body frame
   double psi = start.heading;
   double alpha = start.pitch;
-  Eigen::Vector3d c = start.position;  // the turning centre (the head when pivot = 0)
-  if (pivot != 0.0) c += SO3d::rot_z(psi) * (SO3d::rot_x(-alpha) * behind);
+  Eigen::Vector3d c = pivot != 0.0 ? fish_turning_centre(start, scale, pivot) : start.position;  // the head when pivot = 0
   Eigen::Vector3d p = start.position;
   for (int k = 0; k < controls.size(); ++k) {
     const auto i = static_cast<std::size_t>(k);

@@ -94,16 +94,13 @@ inline void blend_boundary(FishControls& out, const FishControls& raw, int b, in
   }
 }
 
-/// The turning centre of a fish in state `s` (pivot in body lengths behind the head, `body` mm long).
-inline Eigen::Vector3d turning_centre(const FishState& s, double pivot, double body) {
-  return s.position + SO3d::rot_z(s.heading) * (SO3d::rot_x(-s.pitch) * Eigen::Vector3d(0.0, pivot * body, 0.0));
-}
-
-/// Whether a fish of body length `body` in state `s` can still turn round in `tank`: its turning
-/// centre has room all round for the farther end of the body, also after swimming `lookahead` body
-/// lengths further along its heading, and the head is a quarter body length from the surface and the bottom.
-inline bool room_to_turn(const FishState& s, double pivot, double body, const FishTank& tank, double lookahead) {
-  const Eigen::Vector3d c = turning_centre(s, pivot, body);
+/// Whether a fish of skeleton scale `scale` (30 mm × scale long) in state `s` can still turn round
+/// in `tank`: its turning centre has room all round for the farther end of the body, also after
+/// swimming `lookahead` body lengths further along its heading, and the head is a quarter body
+/// length from the surface and the bottom.
+inline bool room_to_turn(const FishState& s, double scale, double pivot, const FishTank& tank, double lookahead) {
+  const double body = 30.0 * scale;
+  const Eigen::Vector3d c = fish_turning_centre(s, scale, pivot);
   const double w = tank.half_width - std::max(pivot, 1.0 - pivot) * body;
   const Eigen::Vector2d ahead = c.head<2>() + lookahead * body * Eigen::Vector2d(std::sin(s.heading), -std::cos(s.heading));
   return std::abs(c.x()) <= w && std::abs(c.y()) <= w && std::abs(ahead.x()) <= w && std::abs(ahead.y()) <= w &&
@@ -176,7 +173,7 @@ inline FishRecording generate_fish_recording(const FishRecordingOptions& o = {})
         FishState end;
         draw.track = integrate_fish_motion(draw.pend, at_fixed, fish.scale, &end, o.pivot);
         const TankOverflow ov = tank_overflow(draw.track, tank);
-        const bool turnable = take == left || d::room_to_turn(end, o.pivot, body, tank, o.lookahead);
+        const bool turnable = take == left || d::room_to_turn(end, fish.scale, o.pivot, tank, o.lookahead);
         found = ov.frames_outside == 0 && turnable;
         if (!found) ++rec.rejected_draws;
         draw.badness = ov.max_mm + (turnable ? 0.0 : 1e-3);
