@@ -19,6 +19,8 @@
 // --fish-noise pipeline renders every frame and estimates (--fish-pipeline estimate) or tracks
 // (track) it with a fish estimator (--fish-model, else trained here with the quick preset), so R_a
 // sees estimated poses; the JSON's "pipeline" holds the pose error, frames, fps and held frames.
+// --repeats N: R_a from seeds S … S+N−1 as well (--fish-synthetic: the data too), the accuracy's
+// spread over them, and for --fish-synthetic the Lie − joints gap's (JSON "repeats").
 //
 // Layout: actions/settings.hpp (options and shared helpers), actions/fish_synthetic.hpp (the
 // --fish-synthetic mode); this file: --convert, the manifest experiment and the command line.
@@ -157,13 +159,11 @@ int run_experiment(const Settings& st) {
         acc.push_back(liex::train_and_evaluate(tr, te, p, part.tag()).metrics.accuracy);
         seeds.push_back(p.seed);
       }
-      double mean = 0.0, var = 0.0;
-      for (double a : acc) mean += a / static_cast<double>(acc.size());
-      for (double a : acc) var += (a - mean) * (a - mean) / static_cast<double>(acc.size());
-      const auto [lo, hi] = std::minmax_element(acc.begin(), acc.end());
-      std::printf("over %d seeds: accuracy mean %.2f%%, std %.2f%%, min %.2f%%, max %.2f%%\n", st.repeats, 100.0 * mean,
-                  100.0 * std::sqrt(var), 100.0 * *lo, 100.0 * *hi);
-      j["repeats"] = {{"seeds", seeds}, {"accuracy", acc}, {"mean", mean}, {"std", std::sqrt(var)}, {"min", *lo}, {"max", *hi}};
+      const AccuracySpread sp = accuracy_spread(acc);
+      std::printf("over %d seeds: accuracy mean %.2f%%, std %.2f%%, min %.2f%%, max %.2f%%\n", st.repeats, 100.0 * sp.mean,
+                  100.0 * sp.std, 100.0 * sp.min, 100.0 * sp.max);
+      j["repeats"] = {{"seeds", seeds}};
+      j["repeats"].update(spread_json(sp, acc));
     }
     if (parts.size() > 1 && part.kind != "both") by[part.kind] = j;
     if (parts.size() == 1 || part.kind == "both") doc = j;
@@ -218,8 +218,10 @@ int main(int argc, char** argv) {
   app.add_option("--min-samples", st.forest.min_samples, "R_a: nodes with fewer sequences become leaves")->capture_default_str();
   app.add_option("--mtry", st.forest.candidate_features, "R_a: dimensions tried per split (0 = sqrt(D))")->capture_default_str();
   app.add_option("--seed", st.forest.seed, "R_a random seed (--fish-synthetic: also seeds the generated data)")->capture_default_str();
-  app.add_option("--repeats", st.repeats, "also train R_a with the next seeds and report the accuracy's spread")
-      ->capture_default_str();
+  app.add_option("--repeats", st.repeats, "also train R_a with the next seeds and report the accuracy's spread "
+                 "(--fish-synthetic: the data from those seeds too, and the Lie - joints gap's spread)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
   app.add_option("--threads", st.threads, "threads (0 = all)")->capture_default_str();
   app.add_flag("--quiet", st.quiet, "no progress on stderr");
   app.add_flag("--fish-synthetic", st.fish_synthetic,

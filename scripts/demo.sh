@@ -51,6 +51,6 @@ if [[ -f "$data/bii/mouse/S3.txt" ]]; then
   echo "  per-frame errors and plot in $out/track/"
 fi
 echo "== liex demo: fish action recognition on the synthetic fish action set =="
-"$bin/liex-actions" --fish-synthetic --features both --quiet --json "$out/fish-actions.json" --out "$out/fish-actions" \
-  | grep -E "^(sequences|== )"
+"$bin/liex-actions" --fish-synthetic --features both --repeats 10 --quiet --json "$out/fish-actions.json" \
+  --out "$out/fish-actions" | grep -E "^(sequences|== |lie +accuracy|joints +accuracy|Lie )"
 echo "liex demo: done; everything is in $out/"

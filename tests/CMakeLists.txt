@@ -110,6 +110,21 @@ if(LIEX_BUILD_EXAMPLES)
   add_test(NAME cli.actions.fish_frame_labels_csv COMMAND ${CMAKE_COMMAND} -E cat ${actions_dir}/fish/out/frame_labels.csv)
   set_tests_properties(cli.actions.fish_frame_labels_csv PROPERTIES FIXTURES_REQUIRED actions_fish
     PASS_REGULAR_EXPRESSION "^frame,label,probability,truth\n0,[A-Za-z-]+,[01]\\.[0-9]+,[A-Za-z-]+\n")
+  # --repeats with --fish-synthetic: the data and R_a of seeds 1-3; each kind's spread and the gap's.
+  add_test(NAME cli.actions.fish_repeats
+    COMMAND liex-actions --fish-synthetic --fish-train 90 --fish-test 36 --fish-max-frames 48 --features both
+            --trees 10 --depth 10 --min-samples 2 --repeats 3 --quiet --json ${actions_dir}/fish/repeats.json)
+  set_tests_properties(cli.actions.fish_repeats PROPERTIES FIXTURES_SETUP actions_fish_repeats
+    PASS_REGULAR_EXPRESSION "== over 3 seeds \\(1-3; data and R_a\\): per seed lie joints \\(%\\)\n  1 [0-9.]+ [0-9.]+\n  2 [0-9.]+ [0-9.]+\n  3 [0-9.]+ [0-9.]+\nlie +accuracy mean [0-9.]+%.*\njoints +accuracy mean.*\nLie - joints gap mean [-+][0-9.]+ points.*: [0-3] / 3")
+  # ... and its second seed is the run --seed 2 gives on its own.
+  add_test(NAME cli.actions.fish_seed2
+    COMMAND liex-actions --fish-synthetic --fish-train 90 --fish-test 36 --fish-max-frames 48 --features both
+            --trees 10 --depth 10 --min-samples 2 --seed 2 --quiet --json ${actions_dir}/fish/seed2.json)
+  set_tests_properties(cli.actions.fish_seed2 PROPERTIES FIXTURES_SETUP actions_fish_repeats)
+  add_test(NAME cli.actions.fish_repeat_matches_seed2
+    COMMAND ${CMAKE_COMMAND} -DREPEATS=${actions_dir}/fish/repeats.json -DRUN=${actions_dir}/fish/seed2.json -DINDEX=1
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/repeat_matches_run.cmake)
+  set_tests_properties(cli.actions.fish_repeat_matches_seed2 PROPERTIES FIXTURES_REQUIRED actions_fish_repeats)
   # The full-pipeline mode: a model file that does not exist is refused; a tiny run (9 + 9 sequences of
   # ≤ 12 frames, rendered and estimated with a fish quick-preset model trained in-process).
   add_test(NAME cli.actions.fish_pipeline_rejects_missing_model

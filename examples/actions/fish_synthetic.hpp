@@ -83,16 +83,20 @@ inline FishPipelineRun make_fish_pipeline(const Settings& st, int sequences) {
   p.info["K_t"] = st.fish_candidates > 0 ? st.fish_candidates : estimator->options().candidates;
   if (po.mode == liex::FishPipelineMode::track) p.info["particles"] = st.fish_particles;
   if (!st.quiet) {
-    const int step = std::max(1, sequences / 20);
-    po.progress = [sequences, step, start = std::chrono::steady_clock::now()](const liex::FishPipelineTotals& t) {
-      if (t.sequences % step != 0 && t.sequences < sequences) return;
+    const int step = std::max(1, sequences / 20), sets = st.repeats;
+    po.progress = [sequences, sets, step, start = std::chrono::steady_clock::now()](const liex::FishPipelineTotals& t) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (t.sequences <= sequences)
-        std::fprintf(stderr, "[liex-actions] pipeline: %d/%d sequences, %d frames (%.1f frames/s), %d held\n", t.sequences,
-                     sequences, t.frames, s > 0 ? t.frames / s : 0.0, t.held());
-      else  // the long recordings of --continuous go through the same hook afterwards
+      const double fps = s > 0 ? t.frames / s : 0.0;
+      if (t.sequences <= sequences * sets) {  // the sets of sequences (one per --repeats seed) come first
+        const int in_set = (t.sequences - 1) % sequences + 1, set = (t.sequences - 1) / sequences + 1;
+        if (in_set % step != 0 && in_set < sequences) return;
+        const std::string of_set = sets > 1 ? " (set " + std::to_string(set) + " of " + std::to_string(sets) + ")" : "";
+        std::fprintf(stderr, "[liex-actions] pipeline: %d/%d sequences%s, %d frames (%.1f frames/s), %d held\n", in_set,
+                     sequences, of_set.c_str(), t.frames, fps, t.held());
+      } else {  // the long recordings of --continuous go through the same hook afterwards
         std::fprintf(stderr, "[liex-actions] pipeline: %d sequences and %d recordings, %d frames (%.1f frames/s), %d held\n",
-                     sequences, t.sequences - sequences, t.frames, s > 0 ? t.frames / s : 0.0, t.held());
+                     sequences * sets, t.sequences - sequences * sets, t.frames, fps, t.held());
+      }
     };
   }
   p.hook = liex::make_fish_pipeline_estimate(std::move(*estimator), po, p.log);
@@ -171,6 +175,94 @@ inline nlohmann::ordered_json report_fish_tracks(const liex::FishActionSet& set,
   return j;
 }
 
+// One generated fish action set and its descriptors, split fish 1-5 train / 6-7 test.
+struct FishFeatures {
+  liex::FishActionSet set;
+  liex::ActionFeatureSet all, train, test;
+  double gen_seconds = 0, feature_seconds = 0;
+  int shortest = 0, longest = 0;
+};
+
+inline FishFeatures make_fish_features(const liex::FishActionOptions& fo, liex::ActionFeatureKind kind,
+                                       const liex::ActionExtractionOptions<double>& xo) {
+  const liex::FishSkeleton fish;
+  FishFeatures f;
+  auto t0 = std::chrono::steady_clock::now();
+  f.set = liex::generate_fish_actions(fo);
+  f.gen_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  f.shortest = 1 << 30;
+  for (const auto& t : f.set.tracks) f.shortest = std::min(f.shortest, t.size()), f.longest = std::max(f.longest, t.size());
+  t0 = std::chrono::steady_clock::now();
+  f.all = liex::extract_action_features(
+      fish, f.set.samples, [&](int i) { return f.set.tracks[static_cast<std::size_t>(i)]; }, kind, xo);
+  f.feature_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::tie(f.train, f.test) = liex::split_by_subject(f.all, f.set.train_subjects);
+  return f;
+}
+
+// --repeats N with --fish-synthetic: the data and R_a from seeds S+1 … S+N−1 as well (each seed a new
+// set of sequences, noise and forests; --fish-noise pipeline reuses the estimator), so the accuracy of
+// each kind and the Lie − joints gap are reported with their spread over seeds, not from one draw.
+inline nlohmann::ordered_json report_fish_repeats(const Settings& st, liex::FishActionOptions fo,
+                                                  liex::ActionFeatureKind kind,
+                                                  const liex::ActionExtractionOptions<double>& xo,
+                                                  const std::vector<FeaturePart>& parts, std::vector<double> first) {
+  std::vector<std::uint64_t> seeds{fo.seed};
+  std::vector<std::vector<double>> acc(parts.size());  // [part][seed]
+  for (std::size_t k = 0; k < parts.size(); ++k) acc[k].push_back(first[k]);
+  const std::uint64_t base = fo.seed;
+  for (int r = 1; r < st.repeats; ++r) {
+    fo.seed = base + static_cast<std::uint64_t>(r);
+    liex::ActionClassifierParams p = st.forest;
+    p.seed = fo.seed;
+    const FishFeatures f = make_fish_features(fo, kind, xo);
+    std::string line = "seed " + std::to_string(fo.seed) + ":";
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+      const FeaturePart& part = parts[k];
+      const double a = liex::train_and_evaluate(f.train.rows(part.begin, part.dims), f.test.rows(part.begin, part.dims), p,
+                                                part.tag()).metrics.accuracy;
+      acc[k].push_back(a);
+      char buf[64];
+      std::snprintf(buf, sizeof buf, " %s %.2f%%", part.kind.c_str(), 100.0 * a);
+      line += buf;
+    }
+    seeds.push_back(fo.seed);
+    log(st, "repeat " + std::to_string(r + 1) + "/" + std::to_string(st.repeats) + ", " + line);
+  }
+  std::printf("\n== over %d seeds (%llu-%llu; data and R_a): per seed", st.repeats, static_cast<unsigned long long>(base),
+              static_cast<unsigned long long>(seeds.back()));
+  for (const auto& part : parts) std::printf(" %s", part.kind.c_str());
+  std::printf(" (%%)\n");
+  for (std::size_t s = 0; s < seeds.size(); ++s) {
+    std::printf("  %llu", static_cast<unsigned long long>(seeds[s]));
+    for (std::size_t k = 0; k < parts.size(); ++k) std::printf(" %.2f", 100.0 * acc[k][s]);
+    std::printf("\n");
+  }
+  nlohmann::ordered_json j;
+  j["seeds"] = seeds;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const AccuracySpread sp = accuracy_spread(acc[k]);
+    std::printf("%-8s accuracy mean %.2f%% (std %.2f, 95%% interval of the mean ±%.2f), min %.2f%%, max %.2f%%\n",
+                parts[k].kind.c_str(), 100.0 * sp.mean, 100.0 * sp.std, 100.0 * sp.ci95, 100.0 * sp.min, 100.0 * sp.max);
+    j[parts[k].kind] = spread_json(sp, acc[k]);
+  }
+  if (parts.size() == 2) {  // lie, joints: the paper's comparison
+    std::vector<double> gap;
+    int both_met = 0;
+    for (std::size_t s = 0; s < seeds.size(); ++s) {
+      gap.push_back(acc[0][s] - acc[1][s]);
+      both_met += acc[0][s] >= 0.90 && gap.back() >= 0.10 - 1e-12 ? 1 : 0;
+    }
+    const AccuracySpread sp = accuracy_spread(gap);
+    std::printf("Lie - joints gap mean %+.2f points (std %.2f, 95%% interval of the mean ±%.2f), min %+.2f, max %+.2f; "
+                "seeds with Lie >= 90%% and >= 10 points above joints (the paper: 91.33 vs 79.19): %d / %zu\n",
+                100.0 * sp.mean, 100.0 * sp.std, 100.0 * sp.ci95, 100.0 * sp.min, 100.0 * sp.max, both_met, seeds.size());
+    j["gap"] = spread_json(sp, gap, "difference");
+    j["seeds_lie_90_and_gap_10"] = both_met;
+  }
+  return j;
+}
+
 // --fish-synthetic: the generated fish action set (liex/action/fish_actions.hpp), ground-truth poses
 // plus tracker noise, fish 1-5 train / 6-7 test; optionally --continuous FRAMES: a long recording of
 // a test fish labelled frame by frame with a sliding window (liex/action/continuous.hpp).
@@ -191,13 +283,6 @@ inline int run_fish_synthetic(const Settings& st) {
   } else if (!st.fish_model.empty()) {
     warn("--fish-model is used by --fish-noise pipeline only; ignored");
   }
-  auto t0 = std::chrono::steady_clock::now();
-  const liex::FishActionSet set = liex::generate_fish_actions(fo);
-  const double gen_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  int shortest = 1 << 30, longest = 0;
-  for (const auto& t : set.tracks) shortest = std::min(shortest, t.size()), longest = std::max(longest, t.size());
-  log(st, "generated " + std::to_string(set.tracks.size()) + " fish action sequences");
-
   liex::ActionExtractionOptions<double> xo;
   xo.descriptor.frames = st.frames;
   xo.descriptor.min_frames = st.min_frames;
@@ -205,11 +290,12 @@ inline int run_fish_synthetic(const Settings& st) {
   xo.threads = st.threads;
   xo.skip_unusable = false;
   const liex::ActionFeatureKind kind = liex::parse_action_feature_kind(st.features);
-  t0 = std::chrono::steady_clock::now();
-  const liex::ActionFeatureSet all = liex::extract_action_features(
-      fish, set.samples, [&](int i) { return set.tracks[static_cast<std::size_t>(i)]; }, kind, xo);
-  const double feature_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto [train_all, test_all] = liex::split_by_subject(all, set.train_subjects);
+  const FishFeatures ff = make_fish_features(fo, kind, xo);
+  const liex::FishActionSet& set = ff.set;
+  const liex::ActionFeatureSet &all = ff.all, &train_all = ff.train, &test_all = ff.test;
+  const double gen_seconds = ff.gen_seconds, feature_seconds = ff.feature_seconds;
+  const int shortest = ff.shortest, longest = ff.longest;
+  log(st, "generated " + std::to_string(set.tracks.size()) + " fish action sequences");
 
   const liex::ActionDescriptor<Fish> desc(fish, xo.descriptor);
   std::vector<FeaturePart> parts;
@@ -228,6 +314,7 @@ inline int run_fish_synthetic(const Settings& st) {
 
   nlohmann::ordered_json doc, by = nlohmann::ordered_json::object();
   std::optional<liex::ActionClassifier> lie_model;
+  std::vector<double> first_accuracy;
   for (const FeaturePart& part : parts) {
     const liex::ActionEvaluation ev = evaluate_part(st, part, train_all.rows(part.begin, part.dims),
                                                     test_all.rows(part.begin, part.dims), "synthetic fish actions", "fish");
@@ -235,6 +322,7 @@ inline int run_fish_synthetic(const Settings& st) {
     if (parts.size() == 1) doc = j;
     else by[part.kind] = j;
     if (part.kind == "lie") lie_model = ev.model;
+    first_accuracy.push_back(ev.metrics.accuracy);
   }
   if (parts.size() > 1) {  // top level: the paper's comparison, Lie features first
     doc = by["lie"];  // "features": "lie"; each kind in "by_features"
@@ -253,6 +341,7 @@ inline int run_fish_synthetic(const Settings& st) {
   doc[pipe ? "pipeline" : "tracks"] = tracks_json;
   doc["feature_seconds"] = feature_seconds;
   doc["forest"] = forest_json(st);
+  if (st.repeats > 1) doc["repeats"] = report_fish_repeats(st, fo, kind, xo, parts, first_accuracy);
 
   if (st.continuous > 0) {
     if (!lie_model) throw std::invalid_argument("--continuous needs the Lie features (--features lie or both)");
@@ -311,7 +400,7 @@ inline int run_fish_synthetic(const Settings& st) {
       }
       pipe->info["recordings"] = held;
     }
-    t0 = std::chrono::steady_clock::now();
+    auto t0 = std::chrono::steady_clock::now();
     const liex::ActionFeatureSet windows =
         liex::window_training_set(fish, train_recs, train_labels, all.classes, train_fish, wo);
     const liex::ActionClassifier window_model =

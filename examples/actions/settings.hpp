@@ -168,6 +168,33 @@ inline liex::ActionEvaluation evaluate_part(const Settings& st, const FeaturePar
   return ev;
 }
 
+/// Mean, standard deviation (over the n values, as printed since the first --repeats), the half-width
+/// of a 95 % interval of the mean (normal approximation: 1.96 · std / √(n − 1), i.e. 1.96 times the
+/// standard error; 0 for one value), min and max of accuracies (or gaps) over seeds.
+struct AccuracySpread {
+  double mean = 0, std = 0, ci95 = 0, min = 0, max = 0;
+};
+
+inline AccuracySpread accuracy_spread(const std::vector<double>& v) {
+  AccuracySpread s;
+  if (v.empty()) return s;
+  const double n = static_cast<double>(v.size());
+  for (double a : v) s.mean += a / n;
+  double ss = 0.0;
+  for (double a : v) ss += (a - s.mean) * (a - s.mean);
+  s.std = std::sqrt(ss / n);
+  s.ci95 = v.size() > 1 ? 1.96 * s.std / std::sqrt(n - 1.0) : 0.0;
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  s.min = *lo;
+  s.max = *hi;
+  return s;
+}
+
+inline nlohmann::ordered_json spread_json(const AccuracySpread& s, const std::vector<double>& values,
+                                         const std::string& key = "accuracy") {
+  return {{key, values}, {"mean", s.mean}, {"std", s.std}, {"ci95", s.ci95}, {"min", s.min}, {"max", s.max}};
+}
+
 /// R_a's parameters for the JSON reports.
 inline nlohmann::ordered_json forest_json(const Settings& st) {
   return {{"trees", st.forest.trees}, {"max_depth", st.forest.max_depth}, {"min_samples", st.forest.min_samples},
