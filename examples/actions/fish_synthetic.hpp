@@ -206,7 +206,7 @@ inline FishFeatures make_fish_features(const liex::FishActionOptions& fo, liex::
 inline nlohmann::ordered_json report_fish_repeats(const Settings& st, liex::FishActionOptions fo,
                                                   liex::ActionFeatureKind kind,
                                                   const liex::ActionExtractionOptions<double>& xo,
-                                                  const std::vector<FeaturePart>& parts, std::vector<double> first) {
+                                                  const std::vector<FeaturePart>& parts, const std::vector<double>& first) {
   std::vector<std::uint64_t> seeds{fo.seed};
   std::vector<std::vector<double>> acc(parts.size());  // [part][seed]
   for (std::size_t k = 0; k < parts.size(); ++k) acc[k].push_back(first[k]);
