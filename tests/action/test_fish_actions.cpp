@@ -1,6 +1,7 @@
 // The synthetic fish action set (fish_actions.hpp, fish_motion.hpp): sizes, lengths and the
 // subject-disjoint split of the paper's set, determinism, the classes' defining kinematics, the
-// tracker noise, descriptor dimensions on generated data, and a small-forest classification run.
+// tracker noise, descriptor dimensions on generated data, a small-forest classification run, and the
+// paper's Lie vs joint-position comparison on the full set over ten seeds.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -317,4 +318,46 @@ TEST(FishActions, SmallForestClassifiesWellAboveChance) {
   const ActionEvaluation ev = train_and_evaluate(train, test, p, "lie:252");
   std::printf("[ fish     ] reduced set, 10 trees: accuracy %.3f\n", ev.metrics.accuracy);
   EXPECT_GT(ev.metrics.accuracy, 0.6);  // chance: 1/9
+}
+
+// The paper's comparison (91.33 % vs 79.19 %) on the full set with R_a's defaults (50 trees, depth
+// 20), ground truth + tracker noise, seeds 1-10 (each its own data and forests, as `liex-actions
+// --fish-synthetic --features both --repeats 10`): the Lie features reach 90 % on every seed and beat
+// the joint positions on every seed, by ≥ 10 points on average (measured: Lie 98.27-99.42 %, joints
+// 84.97-90.17 %, mean gap +11.04 points; over seeds 1-40 +11.47, docs/actions.md §12). One seed is
+// one draw — the gap is below 10 on seeds 1-3 — so the target is on the mean.
+TEST(FishActions, LieFeaturesBeatJointPositionsByTenPointsOnAverage) {
+  const FishSkeleton fish;
+  ActionExtractionOptions<double> xo;
+  xo.descriptor.compact = CompactLieForm::fish();
+  xo.skip_unusable = false;
+  xo.threads = 2;
+  const ActionDescriptor<FishSkeleton> desc(fish, xo.descriptor);
+  const int seeds = 10;
+  double gap_sum = 0.0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    FishActionOptions o;
+    o.seed = static_cast<std::uint64_t>(seed);
+    o.threads = 2;
+    const FishActionSet set = generate_fish_actions(o);
+    const ActionFeatureSet all = extract_action_features(
+        fish, set.samples, [&](int i) { return set.tracks[static_cast<std::size_t>(i)]; }, ActionFeatureKind::both, xo);
+    const auto [train, test] = split_by_subject(all, set.train_subjects);
+    ASSERT_EQ(test.size(), 173);
+    ActionClassifierParams p;
+    p.seed = o.seed;
+    p.threads = 2;
+    const double lie = train_and_evaluate(train.rows(0, desc.lie_dims()), test.rows(0, desc.lie_dims()), p, "lie:252")
+                           .metrics.accuracy;
+    const double joints = train_and_evaluate(train.rows(desc.lie_dims(), desc.joint_dims()),
+                                             test.rows(desc.lie_dims(), desc.joint_dims()), p, "joints:888")
+                              .metrics.accuracy;
+    std::printf("[ fish     ] seed %d: Lie %.2f %%, joints %.2f %%, gap %+.2f points\n", seed, 100.0 * lie, 100.0 * joints,
+                100.0 * (lie - joints));
+    EXPECT_GE(lie, 0.90) << "seed " << seed;
+    EXPECT_GT(lie, joints) << "seed " << seed;
+    gap_sum += lie - joints;
+  }
+  std::printf("[ fish     ] mean gap over seeds 1-%d: %+.2f points\n", seeds, 100.0 * gap_sum / seeds);
+  EXPECT_GE(gap_sum / seeds, 0.10);
 }
