@@ -246,7 +246,7 @@ inline nlohmann::ordered_json report_fish_repeats(const Settings& st, liex::Fish
                 parts[k].kind.c_str(), 100.0 * sp.mean, 100.0 * sp.std, 100.0 * sp.ci95, 100.0 * sp.min, 100.0 * sp.max);
     j[parts[k].kind] = spread_json(sp, acc[k]);
   }
-  if (parts.size() == 2) {  // lie, joints: the paper's comparison
+  if (parts.size() == 2 && parts[0].kind == "lie" && parts[1].kind == "joints") {  // the paper's comparison
     std::vector<double> gap;
     int both_met = 0;
     for (std::size_t s = 0; s < seeds.size(); ++s) {
